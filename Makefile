@@ -1,0 +1,49 @@
+# interlock — the user's entry point.
+#   make test   install deps, configure, build, run the test suite
+#   make demo   install deps, build, run the main job on the embedded default
+BUILD   ?= build
+JOBS    ?= 2
+OUT     ?= out
+CMAKE_FLAGS ?=
+
+# Every Debian package the project needs. Keep in sync with docs/install.md.
+DEB_PKGS = build-essential cmake pkg-config \
+  libeigen3-dev libcgal-dev libassimp-dev libhdf5-dev libhdf5-cpp-103 \
+  libvtk9-dev catch2 libcli11-dev libtomlplusplus-dev libfmt-dev libnlopt-cxx-dev \
+  gnuplot-nox xvfb xauth
+
+SUDO := $(shell [ "$$(id -u)" = 0 ] || echo sudo)
+STAMP := $(BUILD)/.deps-ok
+
+.PHONY: deps configure build test demo bench clean
+
+deps: $(STAMP)
+$(STAMP):
+	@missing=$$(for p in $(DEB_PKGS); do dpkg-query -W -f='$${Status}\n' $$p 2>/dev/null | grep -q "install ok installed" || echo $$p; done); \
+	if [ -n "$$missing" ]; then \
+	  echo "make deps: installing:$$missing"; \
+	  $(SUDO) env DEBIAN_FRONTEND=noninteractive apt-get update -q && \
+	  $(SUDO) env DEBIAN_FRONTEND=noninteractive apt-get install -y -q --no-install-recommends $$missing || exit 1; \
+	else echo "make deps: all Debian packages present"; fi
+	@mkdir -p $(BUILD) && touch $(STAMP)
+
+configure: deps
+	@[ -f $(BUILD)/CMakeCache.txt ] || cmake -S . -B $(BUILD) $(CMAKE_FLAGS)
+
+build: configure
+	cmake --build $(BUILD) -j $(JOBS)
+
+test: build
+	cd $(BUILD) && ctest -j $(JOBS) --output-on-failure
+
+bench: build
+	$(BUILD)/bench/bench_gridgen
+
+demo: build
+	@mkdir -p $(OUT)
+	$(BUILD)/gridgen/gridgen --preset seed000-biaxial65 --apertures 4x3 --clamp-length 20 \
+	  --trim-transverse back -o $(OUT)/grid.h5 --vtk $(OUT)/grid.vtp --png $(OUT)/grid.png
+	@echo "demo: wrote $(OUT)/grid.h5, $(OUT)/grid.vtp, $(OUT)/grid.png"
+
+clean:
+	rm -rf $(BUILD) $(OUT)

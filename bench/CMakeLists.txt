@@ -1,0 +1,2 @@
+add_executable(bench_gridgen bench_gridgen.cpp)
+target_link_libraries(bench_gridgen PRIVATE interlock_gridgen)

@@ -1,0 +1,4 @@
+#pragma once
+namespace interlock {
+const char* version(); // project version, from CMake
+} // namespace interlock

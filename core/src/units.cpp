@@ -1,0 +1,108 @@
+#include "interlock/core/units.hpp"
+
+#include "interlock/core/error.hpp"
+
+#include <array>
+#include <charconv>
+#include <cmath>
+
+namespace interlock {
+namespace {
+
+struct UnitRow {
+  std::string_view name;
+  Dim dim;
+  double factor;
+};
+
+constexpr double kPi = 3.14159265358979323846;
+
+constexpr std::array<UnitRow, 28> kUnits{{
+    {"m", Dim::Length, 1.0},          {"cm", Dim::Length, 1e-2},
+    {"mm", Dim::Length, 1e-3},        {"um", Dim::Length, 1e-6},
+    {"Pa", Dim::Stress, 1.0},         {"kPa", Dim::Stress, 1e3},
+    {"MPa", Dim::Stress, 1e6},        {"GPa", Dim::Stress, 1e9},
+    {"kg/m3", Dim::Density, 1.0},     {"kg/m^3", Dim::Density, 1.0},
+    {"g/cm3", Dim::Density, 1e3},     {"N", Dim::Force, 1.0},
+    {"kN", Dim::Force, 1e3},          {"N/m", Dim::Stiffness, 1.0},
+    {"kN/m", Dim::Stiffness, 1e3},    {"MN/m", Dim::Stiffness, 1e6},
+    {"N/m3", Dim::LineStiffness, 1.0}, {"N/m^3", Dim::LineStiffness, 1.0},
+    {"s", Dim::Time, 1.0},            {"ms", Dim::Time, 1e-3},
+    {"us", Dim::Time, 1e-6},          {"min", Dim::Time, 60.0},
+    {"rad", Dim::Angle, 1.0},         {"deg", Dim::Angle, kPi / 180.0},
+    {"-", Dim::None, 1.0},            {"%", Dim::None, 1e-2},
+    {"1", Dim::None, 1.0},            {"", Dim::None, 1.0},
+}};
+
+std::string_view trim(std::string_view s) {
+  while (!s.empty() && (s.front() == ' ' || s.front() == '\t'))
+    s.remove_prefix(1);
+  while (!s.empty() && (s.back() == ' ' || s.back() == '\t'))
+    s.remove_suffix(1);
+  return s;
+}
+
+} // namespace
+
+const char* dim_name(Dim d) {
+  switch (d) {
+  case Dim::None: return "dimensionless";
+  case Dim::Length: return "length";
+  case Dim::Stress: return "stress";
+  case Dim::Density: return "density";
+  case Dim::Force: return "force";
+  case Dim::Stiffness: return "stiffness";
+  case Dim::LineStiffness: return "stiffness per area";
+  case Dim::Time: return "time";
+  case Dim::Angle: return "angle";
+  }
+  return "?";
+}
+
+const char* si_unit(Dim d) {
+  switch (d) {
+  case Dim::None: return "-";
+  case Dim::Length: return "m";
+  case Dim::Stress: return "Pa";
+  case Dim::Density: return "kg/m3";
+  case Dim::Force: return "N";
+  case Dim::Stiffness: return "N/m";
+  case Dim::LineStiffness: return "N/m3";
+  case Dim::Time: return "s";
+  case Dim::Angle: return "rad";
+  }
+  return "?";
+}
+
+double unit_factor(std::string_view unit, Dim d, const std::string& where) {
+  unit = trim(unit);
+  for (const auto& row : kUnits) {
+    if (row.name == unit) {
+      if (row.dim != d && !(d == Dim::None && unit.empty()))
+        fail(where, "unit '" + std::string(unit) + "' is a " + dim_name(row.dim) + ", expected a " +
+                        dim_name(d) + " (e.g. " + si_unit(d) + ")");
+      return row.factor;
+    }
+  }
+  fail(where, "unknown unit '" + std::string(unit) + "' (expected a " + dim_name(d) + ", e.g. " +
+                  si_unit(d) + ")");
+}
+
+double parse_quantity(std::string_view text, Dim d, std::string_view default_unit,
+                      const std::string& where) {
+  const std::string_view s = trim(text);
+  double value = 0.0;
+  const auto* first = s.data();
+  const auto* last = s.data() + s.size();
+  auto [ptr, ec] = std::from_chars(first, last, value);
+  if (ec != std::errc() || ptr == first)
+    fail(where, "'" + std::string(text) + "' is not a number");
+  if (!std::isfinite(value))
+    fail(where, "'" + std::string(text) + "' is not a finite number");
+  std::string_view unit = trim(std::string_view(ptr, static_cast<size_t>(last - ptr)));
+  if (unit.empty())
+    unit = default_unit.empty() ? std::string_view(si_unit(d)) : default_unit;
+  return value * unit_factor(unit, d, where);
+}
+
+} // namespace interlock
