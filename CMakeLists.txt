@@ -26,6 +26,7 @@ include(CTest)
 
 add_subdirectory(core)
 add_subdirectory(gridgen)
+add_subdirectory(clumpgen)
 
 if(INTERLOCK_BUILD_TESTS)
   find_package(Catch2 REQUIRED)

@@ -38,12 +38,16 @@ test: build
 
 bench: build
 	$(BUILD)/bench/bench_gridgen
+	$(BUILD)/bench/bench_clumpgen
 
 demo: build
 	@mkdir -p $(OUT)
 	$(BUILD)/gridgen/gridgen --preset seed000-biaxial65 --apertures 4x3 --clamp-length 20 \
 	  --trim-transverse back -o $(OUT)/grid.h5 --vtk $(OUT)/grid.vtp --png $(OUT)/grid.png
-	@echo "demo: wrote $(OUT)/grid.h5, $(OUT)/grid.vtp, $(OUT)/grid.png"
+	$(BUILD)/clumpgen/clumpgen synth --count 5 --seed 1 -o $(OUT)/gravel -q
+	$(BUILD)/clumpgen/clumpgen $(OUT)/gravel --ev 0.087 --threads $(JOBS) -o $(OUT)/clumps.h5 \
+	  --summary $(OUT)/clumps.csv --png $(OUT)/clumps_png --vtk $(OUT)/clumps_vtk
+	@echo "demo: wrote $(OUT)/grid.h5 (+ .vtp, .png) and $(OUT)/clumps.h5 (+ clumps.csv, clumps_png/, clumps_vtk/)"
 
 clean:
 	rm -rf $(BUILD) $(OUT)

@@ -1,2 +1,4 @@
 add_executable(bench_gridgen bench_gridgen.cpp)
 target_link_libraries(bench_gridgen PRIVATE interlock_gridgen)
+add_executable(bench_clumpgen bench_clumpgen.cpp)
+target_link_libraries(bench_clumpgen PRIVATE interlock_clumpgen)

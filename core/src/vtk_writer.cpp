@@ -48,16 +48,24 @@ void write_vtp(const std::string& path, const PolyData& d) {
     const vtkIdType ids[2] = {l[0], l[1]};
     lines->InsertNextCell(2, ids);
   }
-  // Cell data covers verts first, then lines; pad the line fields with zeros for the verts.
+  vtkNew<vtkCellArray> tris;
+  for (const auto& t : d.triangles) {
+    const vtkIdType ids[3] = {t[0], t[1], t[2]};
+    tris->InsertNextCell(3, ids);
+  }
+  // Cell data covers verts, then lines, then triangles: line fields are padded with zeros.
   poly->SetVerts(verts);
   poly->SetLines(lines);
+  poly->SetPolys(tris);
   for (const auto& f : d.point_fields)
     poly->GetPointData()->AddArray(make_array(f, d.points.size(), path));
   for (const auto& f : d.line_fields) {
     PointField padded{f.name, std::vector<double>(d.points.size() * f.components, 0.0),
                       f.components};
     padded.values.insert(padded.values.end(), f.values.begin(), f.values.end());
-    poly->GetCellData()->AddArray(make_array(padded, d.points.size() + d.lines.size(), path));
+    padded.values.resize(padded.values.size() + d.triangles.size() * f.components, 0.0);
+    poly->GetCellData()->AddArray(
+        make_array(padded, d.points.size() + d.lines.size() + d.triangles.size(), path));
   }
   vtkNew<vtkXMLPolyDataWriter> w;
   w->SetFileName(out.tmp().c_str());

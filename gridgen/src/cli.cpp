@@ -3,6 +3,7 @@
 #include "interlock/core/atomic_file.hpp"
 #include "interlock/core/error.hpp"
 #include "interlock/core/specimen_io.hpp"
+#include "interlock/core/tool.hpp"
 #include "interlock/core/version.hpp"
 #include "interlock/core/vtk_writer.hpp"
 #include "interlock/gridgen/checks.hpp"
@@ -58,19 +59,10 @@ int run_cli(int argc, char** argv) {
            describe(s))
         ->group("Grid parameters");
 
-  try {
-    app.parse(argc, argv);
-  } catch (const CLI::CallForHelp& e) {
-    return app.exit(e);
-  } catch (const CLI::CallForVersion& e) {
-    return app.exit(e);
-  } catch (const CLI::ParseError& e) {
-    std::cerr << "gridgen: command line: " << e.what() << "\n";
-    return 2;
-  }
+  if (const int rc = parse_command_line(app, argc, argv, "gridgen"); rc >= 0)
+    return rc;
 
-  std::vector<std::string> written;
-  try {
+  return run_guarded("gridgen", quiet, [&](std::vector<std::string>& written) {
     if (list) {
       for (const auto& p : presets())
         std::cout << fmt::format("{:<22} {}\n", p.name, p.description);
@@ -114,9 +106,7 @@ int run_cli(int argc, char** argv) {
       std::cerr << "gridgen: generating " << params.get_text("type") << " grid, "
                 << spec.n_md << " x " << spec.n_cmd << " apertures\n";
     Specimen sp = generate(spec);
-    std::string cmd;
-    for (int i = 0; i < argc; ++i)
-      cmd += (i ? " " : "") + std::string(argv[i]);
+    const std::string cmd = command_line(argc, argv);
     sp.provenance = Provenance{"gridgen", version(), cmd,
                                "# preset: " + (preset.empty() ? "none" : preset) + "\n" +
                                    params.to_toml()};
@@ -137,16 +127,8 @@ int run_cli(int argc, char** argv) {
       render_png(sp, png);
       written.push_back(png);
     }
-    if (!quiet)
-      for (const auto& w : written)
-        std::cerr << "gridgen: wrote " << w << "\n";
     return 0;
-  } catch (const std::exception& e) {
-    for (const auto& w : written)
-      std::remove(w.c_str());
-    std::cerr << "gridgen: " << e.what() << "\n";
-    return 1;
-  }
+  });
 }
 
 } // namespace interlock::gridgen

@@ -1,53 +1,14 @@
 // gridgen from its command line: the happy paths and every bad input of the issue.
+#include "cli_helpers.hpp"
+
 #include <catch2/catch.hpp>
-#include <cstdlib>
-#include <filesystem>
-#include <fstream>
-#include <sstream>
-#include <sys/wait.h>
-#include <unistd.h>
 
 namespace fs = std::filesystem;
 using Catch::Matchers::Contains;
 
 namespace {
-
-struct Run {
-  int code;
-  std::string out, err;
-};
-
-fs::path dir() {
-  // One folder per process: ctest runs the test cases in parallel processes.
-  const fs::path d =
-      fs::temp_directory_path() / ("interlock_cli_tests_" + std::to_string(::getpid()));
-  fs::create_directories(d);
-  return d;
-}
-
-std::string slurp(const fs::path& p) {
-  std::ifstream in(p);
-  std::stringstream ss;
-  ss << in.rdbuf();
-  return ss.str();
-}
-
-Run gridgen(const std::string& args) {
-  static int n = 0;
-  const auto o = dir() / ("out" + std::to_string(++n));
-  const auto e = dir() / ("err" + std::to_string(n));
-  const std::string cmd = std::string(GRIDGEN_EXE) + " " + args + " >" + o.string() + " 2>" + e.string();
-  const int st = std::system(cmd.c_str());
-  return Run{WIFEXITED(st) ? WEXITSTATUS(st) : -1, slurp(o), slurp(e)};
-}
-
-int lines(const std::string& s) {
-  int n = 0;
-  for (char c : s)
-    n += c == '\n';
-  return n;
-}
-
+fs::path dir() { return cli_dir(); }
+Run gridgen(const std::string& args) { return run_tool(GRIDGEN_EXE, args); }
 } // namespace
 
 TEST_CASE("gridgen --aperture 65 --type biaxial just works", "[cli]") {

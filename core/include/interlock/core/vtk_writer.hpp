@@ -18,7 +18,8 @@ struct PolyData {
   std::vector<Vec3> points;
   std::vector<PointField> point_fields;
   std::vector<std::array<std::int32_t, 2>> lines;
-  std::vector<PointField> line_fields;
+  std::vector<PointField> line_fields; // one value (x components) per line
+  std::vector<std::array<std::int32_t, 3>> triangles;
 };
 
 // Writes a .vtp (XML PolyData, binary appended) atomically.
