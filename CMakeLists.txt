@@ -27,6 +27,7 @@ include(CTest)
 add_subdirectory(core)
 add_subdirectory(gridgen)
 add_subdirectory(clumpgen)
+add_subdirectory(solver)
 
 if(INTERLOCK_BUILD_TESTS)
   find_package(Catch2 REQUIRED)

@@ -1,0 +1,36 @@
+#pragma once
+// Force loops: sphere-sphere contacts over the neighbour list, sphere-wall contacts over the
+// walls' candidate lists. Contact parameters come per material pair.
+#include "interlock/solver/contact/linear.hpp"
+#include "interlock/solver/neighbors.hpp"
+#include "interlock/solver/particles.hpp"
+#include "interlock/solver/walls.hpp"
+
+#include <vector>
+
+namespace interlock::solver {
+
+struct ContactTable {
+  int n = 1;
+  std::vector<contact::LinearParams> p{contact::LinearParams{}};
+  const contact::LinearParams& get(int a, int b) const { return p[a * n + b]; }
+  void resize(int materials) {
+    n = materials;
+    p.assign(static_cast<size_t>(n) * n, contact::LinearParams{});
+  }
+  void set(int a, int b, const contact::LinearParams& v) {
+    p[a * n + b] = v;
+    p[b * n + a] = v;
+  }
+};
+
+// Adds contact forces and torques to p.force / p.torque. With threads > 1 the writes to a
+// pair's second sphere go to per-thread buffers reduced in a fixed order (same result for the
+// same thread count).
+void pair_forces(Particles& p, NeighborList& nl, const ContactTable& t, double dt, int threads);
+
+void build_wall_candidates(const Particles& p, std::vector<Wall>& walls, double skin);
+// Adds the walls' contact forces to the spheres, and their reactions to Wall::force.
+void wall_forces(Particles& p, std::vector<Wall>& walls, const ContactTable& t, double dt);
+
+} // namespace interlock::solver

@@ -1,0 +1,31 @@
+#pragma once
+// Verlet neighbour list (half list, CSR) built on a cell grid, with the shear history of each
+// pair stored beside it and carried over rebuilds by the spheres' stable ids.
+#include "interlock/solver/particles.hpp"
+
+#include <cstdint>
+#include <functional>
+#include <vector>
+
+namespace interlock::solver {
+
+class NeighborList {
+public:
+  std::vector<std::int32_t> start; // size n + 1
+  std::vector<std::int32_t> j;     // partner of entry k (> i)
+  std::vector<V4> fs;              // shear force on j at entry k (w: 1 while in contact)
+  double skin = 1e-3;
+  int builds = 0;
+
+  // Rebuild when any sphere moved more than half the skin since the last build.
+  bool stale(const Particles& p) const;
+  // `excluded(i, j)`: pairs never in contact here (same clump, bonded).
+  void build(const Particles& p, const std::function<bool(int, int)>& excluded);
+  size_t entries() const { return j.size(); }
+
+private:
+  std::vector<V4> pos0_;
+  std::vector<std::int32_t> old_id_; // ids at the last build (entries refer to those indices)
+};
+
+} // namespace interlock::solver

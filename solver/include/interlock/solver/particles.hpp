@@ -1,0 +1,35 @@
+#pragma once
+// Sphere state as field arrays of padded vectors (one 32-byte load per field and sphere).
+// Spheres are re-sorted in memory by position (cell order) now and then; `id` is each sphere's
+// stable identity for histories, outputs and checkpoints.
+#include "interlock/solver/vec.hpp"
+
+#include <cstdint>
+#include <vector>
+
+namespace interlock::solver {
+
+struct Particles {
+  std::vector<V4> pos;    // w: radius
+  std::vector<V4> vel;    // w: inverse mass (0: fixed, or moved by its clump)
+  std::vector<V4> omega;  // w: inverse moment of inertia
+  std::vector<V4> force;  // w: unused
+  std::vector<V4> torque; // w: unused
+  std::vector<double> inv_mass_c;   // contact inverse mass (the clump's for members; 0 fixed)
+  std::vector<std::int32_t> material;
+  std::vector<std::int32_t> body;   // -1 free sphere, else clump index
+  std::vector<std::int32_t> id;     // stable identity
+  std::vector<std::uint8_t> flags;  // kFixed, kGrid, kClamp
+
+  static constexpr std::uint8_t kFixed = 1, kGrid = 2, kClamp = 4;
+
+  size_t size() const { return pos.size(); }
+  void add(const V4& p, double radius, double m, int material_id, int body_id, std::uint8_t f = 0);
+  // Reorders every array by `order` (new index k holds old index order[k]).
+  void permute(const std::vector<std::int32_t>& order);
+};
+
+// Cell-order permutation: spheres sorted by the cell (of size `cell`) their centre lies in.
+std::vector<std::int32_t> spatial_order(const Particles& p, double cell);
+
+} // namespace interlock::solver

@@ -1,0 +1,41 @@
+#pragma once
+// Rigid walls: infinite planes, or finite rectangles (so boxes with slots can be built), moved
+// at a set velocity or by a servo towards a target normal stress. Contacts with spheres use the
+// closest point on the wall, so rectangle edges and corners act too.
+#include "interlock/solver/vec.hpp"
+
+#include <cstdint>
+#include <limits>
+#include <string>
+#include <vector>
+
+namespace interlock::solver {
+
+struct Wall {
+  std::string name;
+  V4 point;                  // a point of the plane; the rectangle's centre
+  V4 normal{0, 0, 1, 0};     // unit, towards the spheres it holds (planes are one-sided)
+  V4 u{1, 0, 0, 0}, v{0, 1, 0, 0}; // in-plane axes of a rectangle
+  double half_u = std::numeric_limits<double>::infinity();
+  double half_v = std::numeric_limits<double>::infinity();
+  V4 velocity;               // m/s
+  int material = 0;
+  // Servo: moves along `normal` so that the spheres' normal stress on it approaches `target`.
+  bool servo = false;
+  double servo_target = 0;   // Pa
+  double servo_area = 0;     // m2 (the stress is |F . normal| / area)
+  double servo_gain = 0;     // m/s per Pa
+  double servo_max_speed = 0; // m/s
+  // Accumulated each step: force exerted by the spheres on the wall.
+  V4 force;
+  // Candidate spheres (within skin of the wall) and their shear history.
+  std::vector<std::int32_t> cand;
+  std::vector<V4> fs;
+  std::vector<std::int32_t> cand_id; // stable ids of cand at the last build
+
+  bool finite() const { return std::isfinite(half_u) || std::isfinite(half_v); }
+  // Closest point of the wall to x; `inside` false when x is behind a one-sided plane.
+  V4 closest(const V4& x) const;
+};
+
+} // namespace interlock::solver

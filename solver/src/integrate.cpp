@@ -1,0 +1,37 @@
+#include "interlock/solver/integrate.hpp"
+
+namespace interlock::solver {
+namespace {
+inline double damp(double f, double v, double alpha) {
+  return f - alpha * (f >= 0 ? f : -f) * (v > 0 ? 1.0 : v < 0 ? -1.0 : 0.0);
+}
+} // namespace
+
+void integrate_spheres(Particles& p, const V4& g, double dt, double alpha) {
+  const size_t n = p.size();
+  for (size_t i = 0; i < n; ++i) {
+    V4& v = p.vel[i];
+    if (v.w == 0)
+      continue;
+    const double m = 1.0 / v.w;
+    double fx = p.force[i].x + m * g.x, fy = p.force[i].y + m * g.y, fz = p.force[i].z + m * g.z;
+    V4& w = p.omega[i];
+    double tx = p.torque[i].x, ty = p.torque[i].y, tz = p.torque[i].z;
+    if (alpha > 0) {
+      fx = damp(fx, v.x, alpha), fy = damp(fy, v.y, alpha), fz = damp(fz, v.z, alpha);
+      tx = damp(tx, w.x, alpha), ty = damp(ty, w.y, alpha), tz = damp(tz, w.z, alpha);
+    }
+    v.x += dt * fx * v.w;
+    v.y += dt * fy * v.w;
+    v.z += dt * fz * v.w;
+    V4& x = p.pos[i];
+    x.x += dt * v.x;
+    x.y += dt * v.y;
+    x.z += dt * v.z;
+    w.x += dt * tx * w.w;
+    w.y += dt * ty * w.w;
+    w.z += dt * tz * w.w;
+  }
+}
+
+} // namespace interlock::solver

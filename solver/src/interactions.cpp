@@ -1,0 +1,181 @@
+#include "interlock/solver/interactions.hpp"
+
+#include <algorithm>
+#include <omp.h>
+#include <unordered_map>
+
+namespace interlock::solver {
+namespace {
+
+using contact::normal_force;
+using contact::stiffness;
+using contact::tangential_force;
+
+// One sphere-sphere contact: forces on j (+) and i (-), torques on both.
+struct PairOut {
+  V4 f, ti, tj;
+};
+
+inline bool pair_kernel(const Particles& P, int i, int jj, const contact::LinearParams& prm,
+                        double dt, V4& fs, PairOut& out) {
+  const V4& pi = P.pos[i];
+  const V4& pj = P.pos[jj];
+  const V4 d = pj - pi;
+  const double r2 = dot(d, d), rs = pi.w + pj.w;
+  if (r2 >= rs * rs) {
+    fs = V4{};
+    return false;
+  }
+  const double dist = std::sqrt(r2);
+  const V4 n = (1.0 / dist) * d;
+  const double ov = rs - dist;
+  const auto k = stiffness(prm, std::min(pi.w, pj.w), rs);
+  const double ai = pi.w - 0.5 * ov, aj = pj.w - 0.5 * ov;
+  const V4& wi = P.omega[i];
+  const V4& wj = P.omega[jj];
+  // Contact-point velocity of j relative to i.
+  const V4 vrel = (P.vel[jj] - (aj * cross(wj, n))) - (P.vel[i] + ai * cross(wi, n));
+  const double vn = dot(vrel, n);
+  const V4 vt = vrel - vn * n;
+  const double im = P.inv_mass_c[i] + P.inv_mass_c[jj];
+  const double meff = im > 0 ? 1.0 / im : 0.0;
+  const double fn = normal_force(prm, k, ov, vn, meff);
+  tangential_force(prm, k, n, vt, 0.5 * (dot(wi, n) + dot(wj, n)), dt, fn, fs);
+  fs.w = 1;
+  out.f = fn * n + fs;
+  const V4 nxf = cross(n, fs);
+  out.tj = (-aj) * nxf;
+  out.ti = (-ai) * nxf;
+  return true;
+}
+
+} // namespace
+
+void pair_forces(Particles& P, NeighborList& nl, const ContactTable& t, double dt, int threads) {
+  const int n = static_cast<int>(P.size());
+  if (threads <= 1) {
+    for (int i = 0; i < n; ++i) {
+      V4 fi{}, ti{};
+      const int mi = P.material[i];
+      for (int k = nl.start[i]; k < nl.start[i + 1]; ++k) {
+        const int jj = nl.j[k];
+        PairOut o;
+        if (!pair_kernel(P, i, jj, t.get(mi, P.material[jj]), dt, nl.fs[k], o))
+          continue;
+        sub(fi, o.f);
+        add(ti, o.ti);
+        add(P.force[jj], o.f);
+        add(P.torque[jj], o.tj);
+      }
+      add(P.force[i], fi);
+      add(P.torque[i], ti);
+    }
+    return;
+  }
+  std::vector<std::vector<V4>> fbuf(threads), tbuf(threads);
+#pragma omp parallel num_threads(threads)
+  {
+    const int tid = omp_get_thread_num();
+    auto& fb = fbuf[tid];
+    auto& tb = tbuf[tid];
+    fb.assign(n, V4{});
+    tb.assign(n, V4{});
+#pragma omp for schedule(static)
+    for (int i = 0; i < n; ++i) {
+      V4 fi{}, ti{};
+      const int mi = P.material[i];
+      for (int k = nl.start[i]; k < nl.start[i + 1]; ++k) {
+        const int jj = nl.j[k];
+        PairOut o;
+        if (!pair_kernel(P, i, jj, t.get(mi, P.material[jj]), dt, nl.fs[k], o))
+          continue;
+        sub(fi, o.f);
+        add(ti, o.ti);
+        add(fb[jj], o.f);
+        add(tb[jj], o.tj);
+      }
+      add(fb[i], fi);
+      add(tb[i], ti);
+    }
+#pragma omp for schedule(static)
+    for (int i = 0; i < n; ++i)
+      for (int q = 0; q < threads; ++q) {
+        add(P.force[i], fbuf[q][i]);
+        add(P.torque[i], tbuf[q][i]);
+      }
+  }
+}
+
+void build_wall_candidates(const Particles& p, std::vector<Wall>& walls, double skin) {
+  for (auto& w : walls) {
+    std::unordered_map<std::int32_t, V4> old;
+    for (size_t c = 0; c < w.cand.size(); ++c)
+      if (w.fs[c].w != 0)
+        old[w.cand_id[c]] = w.fs[c];
+    w.cand.clear();
+    w.fs.clear();
+    w.cand_id.clear();
+    for (size_t i = 0; i < p.size(); ++i) {
+      const V4& x = p.pos[i];
+      double gap;
+      if (w.finite()) {
+        gap = norm(x - w.closest(x)) - x.w;
+      } else {
+        gap = dot(x - w.point, w.normal) - x.w;
+      }
+      if (gap < skin) {
+        w.cand.push_back(static_cast<std::int32_t>(i));
+        w.cand_id.push_back(p.id[i]);
+        auto it = old.find(p.id[i]);
+        w.fs.push_back(it == old.end() ? V4{} : it->second);
+      }
+    }
+  }
+}
+
+void wall_forces(Particles& P, std::vector<Wall>& walls, const ContactTable& t, double dt) {
+  for (auto& w : walls) {
+    for (size_t c = 0; c < w.cand.size(); ++c) {
+      const int i = w.cand[c];
+      const V4& x = P.pos[i];
+      V4 n;
+      double ov;
+      if (w.finite()) {
+        const V4 d = x - w.closest(x);
+        const double dist = norm(d);
+        if (dist >= x.w || dist <= 0) {
+          w.fs[c] = V4{};
+          continue;
+        }
+        n = (1.0 / dist) * d;
+        ov = x.w - dist;
+      } else {
+        const double dn = dot(x - w.point, w.normal);
+        if (dn >= x.w) {
+          w.fs[c] = V4{};
+          continue;
+        }
+        n = w.normal;
+        ov = x.w - dn;
+      }
+      const auto& prm = t.get(w.material, P.material[i]);
+      const auto k = stiffness(prm, x.w, x.w);
+      const double a = x.w - ov;
+      const V4 vrel = (P.vel[i] - a * cross(P.omega[i], n)) - w.velocity;
+      const double vn = dot(vrel, n);
+      const V4 vt = vrel - vn * n;
+      const double meff = P.inv_mass_c[i] > 0 ? 1.0 / P.inv_mass_c[i] : 0.0;
+      const double fn = normal_force(prm, k, ov, vn, meff);
+      V4 fs = w.fs[c];
+      tangential_force(prm, k, n, vt, 0.5 * dot(P.omega[i], n), dt, fn, fs);
+      fs.w = 1;
+      w.fs[c] = fs;
+      const V4 f = fn * n + fs;
+      add(P.force[i], f);
+      add(P.torque[i], (-a) * cross(n, fs));
+      sub(w.force, f);
+    }
+  }
+}
+
+} // namespace interlock::solver

@@ -1,0 +1,146 @@
+#include "interlock/solver/neighbors.hpp"
+
+#include <algorithm>
+#include <cmath>
+
+namespace interlock::solver {
+namespace {
+
+// Open-addressing map from a pair of stable ids to its shear history.
+class HistoryMap {
+public:
+  explicit HistoryMap(size_t n) {
+    size_t cap = 16;
+    while (cap < 2 * n + 1)
+      cap *= 2;
+    keys_.assign(cap, kEmpty);
+    vals_.resize(cap);
+    mask_ = cap - 1;
+  }
+  void put(std::uint64_t k, const V4& v) {
+    size_t h = hash(k);
+    while (keys_[h] != kEmpty && keys_[h] != k)
+      h = (h + 1) & mask_;
+    keys_[h] = k;
+    vals_[h] = v;
+  }
+  const V4* get(std::uint64_t k) const {
+    size_t h = hash(k);
+    while (keys_[h] != kEmpty) {
+      if (keys_[h] == k)
+        return &vals_[h];
+      h = (h + 1) & mask_;
+    }
+    return nullptr;
+  }
+
+private:
+  static constexpr std::uint64_t kEmpty = ~0ull;
+  size_t hash(std::uint64_t k) const { return (k * 0x9E3779B97F4A7C15ull >> 17) & mask_; }
+  std::vector<std::uint64_t> keys_;
+  std::vector<V4> vals_;
+  size_t mask_ = 0;
+};
+
+std::uint64_t pair_key(std::int32_t a, std::int32_t b) {
+  if (a > b)
+    std::swap(a, b);
+  return (static_cast<std::uint64_t>(a) << 32) | static_cast<std::uint32_t>(b);
+}
+
+} // namespace
+
+bool NeighborList::stale(const Particles& p) const {
+  if (pos0_.size() != p.size())
+    return true;
+  const double lim = 0.25 * skin * skin;
+  for (size_t i = 0; i < p.size(); ++i) {
+    const V4 d = p.pos[i] - pos0_[i];
+    if (dot(d, d) > lim)
+      return true;
+  }
+  return false;
+}
+
+void NeighborList::build(const Particles& p, const std::function<bool(int, int)>& excluded) {
+  const size_t n = p.size();
+  // Histories of pairs in contact, by stable ids (spheres may have been re-sorted).
+  size_t live = 0;
+  for (const auto& h : fs)
+    live += h.w != 0;
+  HistoryMap old(live);
+  if (pos0_.size() == n && !start.empty())
+    for (size_t i = 0; i < n; ++i)
+      for (std::int32_t k = start[i]; k < start[i + 1]; ++k)
+        if (fs[k].w != 0)
+          old.put(pair_key(old_id_[i], old_id_[j[k]]), fs[k]);
+
+  double rmax = 0;
+  double lo[3] = {1e300, 1e300, 1e300}, hi[3] = {-1e300, -1e300, -1e300};
+  for (const auto& q : p.pos) {
+    rmax = std::max(rmax, q.w);
+    lo[0] = std::min(lo[0], q.x), hi[0] = std::max(hi[0], q.x);
+    lo[1] = std::min(lo[1], q.y), hi[1] = std::max(hi[1], q.y);
+    lo[2] = std::min(lo[2], q.z), hi[2] = std::max(hi[2], q.z);
+  }
+  const double cell = 2 * rmax + skin;
+  long dim[3];
+  for (int k = 0; k < 3; ++k)
+    dim[k] = std::max(1L, static_cast<long>((hi[k] - lo[k]) / cell) + 1);
+  const size_t ncell = static_cast<size_t>(dim[0] * dim[1] * dim[2]);
+  std::vector<std::int32_t> cstart(ncell + 1, 0), cof(n), members(n);
+  for (size_t i = 0; i < n; ++i) {
+    const auto& q = p.pos[i];
+    const long cx = std::min(dim[0] - 1, static_cast<long>((q.x - lo[0]) / cell));
+    const long cy = std::min(dim[1] - 1, static_cast<long>((q.y - lo[1]) / cell));
+    const long cz = std::min(dim[2] - 1, static_cast<long>((q.z - lo[2]) / cell));
+    cof[i] = static_cast<std::int32_t>((cz * dim[1] + cy) * dim[0] + cx);
+    ++cstart[cof[i] + 1];
+  }
+  for (size_t c = 0; c < ncell; ++c)
+    cstart[c + 1] += cstart[c];
+  {
+    std::vector<std::int32_t> fill(cstart.begin(), cstart.end() - 1);
+    for (size_t i = 0; i < n; ++i)
+      members[fill[cof[i]]++] = static_cast<std::int32_t>(i);
+  }
+  start.assign(n + 1, 0);
+  j.clear();
+  fs.clear();
+  std::vector<std::int32_t> row;
+  for (size_t i = 0; i < n; ++i) {
+    const auto& q = p.pos[i];
+    const long c = cof[i];
+    const long cx = c % dim[0], cy = (c / dim[0]) % dim[1], cz = c / (dim[0] * dim[1]);
+    row.clear();
+    for (long dz = -1; dz <= 1; ++dz)
+      for (long dy = -1; dy <= 1; ++dy)
+        for (long dx = -1; dx <= 1; ++dx) {
+          const long x = cx + dx, y = cy + dy, z = cz + dz;
+          if (x < 0 || y < 0 || z < 0 || x >= dim[0] || y >= dim[1] || z >= dim[2])
+            continue;
+          const long cc = (z * dim[1] + y) * dim[0] + x;
+          for (std::int32_t m = cstart[cc]; m < cstart[cc + 1]; ++m) {
+            const std::int32_t o = members[m];
+            if (o <= static_cast<std::int32_t>(i))
+              continue;
+            const V4 d = p.pos[o] - q;
+            const double cut = q.w + p.pos[o].w + skin;
+            if (dot(d, d) < cut * cut && !excluded(static_cast<int>(i), o))
+              row.push_back(o);
+          }
+        }
+    std::sort(row.begin(), row.end());
+    for (std::int32_t o : row) {
+      j.push_back(o);
+      const V4* h = old.get(pair_key(p.id[i], p.id[o]));
+      fs.push_back(h ? *h : V4{});
+    }
+    start[i + 1] = static_cast<std::int32_t>(j.size());
+  }
+  pos0_ = p.pos;
+  old_id_ = p.id;
+  ++builds;
+}
+
+} // namespace interlock::solver
