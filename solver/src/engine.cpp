@@ -3,6 +3,7 @@
 #include "interlock/solver/integrate.hpp"
 
 #include <algorithm>
+#include <cmath>
 
 namespace interlock::solver {
 
@@ -13,18 +14,84 @@ void Engine::rebuild() {
       rmax = std::max(rmax, q.w);
     p.permute(spatial_order(p, 2 * rmax + nl.skin));
   }
-  nl.build(p, [&](int a, int b) { return p.body[a] >= 0 && p.body[a] == p.body[b]; });
+  if (bonds_seen_ != bonds.size())
+    refresh_bonded();
+  nl.build(p, [&](int a, int b) {
+    if (p.body[a] >= 0 && p.body[a] == p.body[b])
+      return true;
+    if (bonded_.empty())
+      return false;
+    std::uint32_t x = static_cast<std::uint32_t>(p.id[a]), y = static_cast<std::uint32_t>(p.id[b]);
+    if (x > y)
+      std::swap(x, y);
+    return bonded_.count((static_cast<std::uint64_t>(x) << 32) | y) != 0;
+  });
   build_wall_candidates(p, walls, nl.skin);
 }
 
+void Engine::refresh_bonded() {
+  bonded_.clear();
+  for (const auto& b : bonds)
+    if (!b.broken) {
+      std::uint32_t x = static_cast<std::uint32_t>(b.a), y = static_cast<std::uint32_t>(b.b);
+      if (x > y)
+        std::swap(x, y);
+      bonded_.insert((static_cast<std::uint64_t>(x) << 32) | y);
+    }
+  bonds_seen_ = bonds.size();
+}
+
+double Engine::critical_dt(double safety) const {
+  std::vector<double> kt(p.size(), 0.0), kr(p.size(), 0.0);
+  for (const auto& b : bonds) {
+    if (b.broken)
+      continue;
+    const int i = p.index_of[b.a], j = p.index_of[b.b];
+    const double ka = (b.kn + b.ks) * b.area, kb = b.ks * b.polar + b.kn * b.inertia;
+    for (int s : {i, j}) {
+      kt[s] += ka;
+      kr[s] += kb + b.ks * b.area * p.pos[s].w * p.pos[s].w;
+    }
+  }
+  std::vector<int> nc(p.size(), 0);
+  for (size_t i = 0; i < p.size(); ++i)
+    for (int k = nl.start.empty() ? 0 : nl.start[i]; !nl.start.empty() && k < nl.start[i + 1]; ++k)
+      if (nl.fs[k].w != 0) {
+        ++nc[i];
+        ++nc[nl.j[k]];
+      }
+  double dt_min = 1e300;
+  for (size_t i = 0; i < p.size(); ++i) {
+    if (p.vel[i].w == 0 && p.body[i] < 0)
+      continue;
+    const auto& prm = table.get(p.material[i], p.material[i]);
+    const auto k = contact::stiffness(prm, p.pos[i].w, 2 * p.pos[i].w);
+    const double n = std::max(nc[i], 1);
+    const double ktr = kt[i] + n * (k.kn + k.ks);
+    const double krt = kr[i] + n * k.ks * p.pos[i].w * p.pos[i].w;
+    const double m = 1.0 / p.inv_mass_c[i];
+    const double I = 0.4 * m * p.pos[i].w * p.pos[i].w;
+    dt_min = std::min({dt_min, std::sqrt(m / ktr), krt > 0 ? std::sqrt(I / krt) : 1e300});
+  }
+  return safety * dt_min;
+}
+
 void Engine::step() {
-  if (nl.stale(p))
+  if (nl.stale(p) || bonds_seen_ != bonds.size())
     rebuild();
   std::fill(p.force.begin(), p.force.end(), V4{});
   std::fill(p.torque.begin(), p.torque.end(), V4{});
   for (auto& w : walls)
     w.force = V4{};
   pair_forces(p, nl, table, dt, threads);
+  if (!bonds.empty()) {
+    const int broke = bond_forces(p, bonds, table, dt);
+    if (broke > 0) {
+      bonds_broken += broke;
+      refresh_bonded();
+      rebuild(); // the broken pairs become ordinary contacts
+    }
+  }
   wall_forces(p, walls, table, dt);
   integrate_spheres(p, gravity, dt, alpha);
   for (auto& w : walls)

@@ -11,10 +11,17 @@ void integrate_spheres(Particles& p, const V4& g, double dt, double alpha) {
   const size_t n = p.size();
   for (size_t i = 0; i < n; ++i) {
     V4& v = p.vel[i];
-    if (v.w == 0)
+    if (v.w == 0) {
+      if (p.body[i] < 0) { // fixed or velocity-controlled sphere: moves at its set velocity
+        p.pos[i].x += dt * v.x;
+        p.pos[i].y += dt * v.y;
+        p.pos[i].z += dt * v.z;
+      }
       continue;
+    }
     const double m = 1.0 / v.w;
-    double fx = p.force[i].x + m * g.x, fy = p.force[i].y + m * g.y, fz = p.force[i].z + m * g.z;
+    double fx = p.force[i].x + p.fext[i].x + m * g.x, fy = p.force[i].y + p.fext[i].y + m * g.y,
+           fz = p.force[i].z + p.fext[i].z + m * g.z;
     V4& w = p.omega[i];
     double tx = p.torque[i].x, ty = p.torque[i].y, tz = p.torque[i].z;
     if (alpha > 0) {

@@ -106,6 +106,54 @@ void pair_forces(Particles& P, NeighborList& nl, const ContactTable& t, double d
   }
 }
 
+int bond_forces(Particles& P, std::vector<contact::Bond>& bonds, const ContactTable& t, double dt) {
+  int broke = 0;
+  for (auto& b : bonds) {
+    if (b.broken)
+      continue;
+    const int i = P.index_of[b.a], j = P.index_of[b.b];
+    const V4& pi = P.pos[i];
+    const V4& pj = P.pos[j];
+    const V4 d = pj - pi;
+    const double dist = norm(d);
+    contact::BondKinematics k;
+    k.n = (1.0 / dist) * d;
+    k.ca = dist * pi.w / (pi.w + pj.w);
+    k.cb = dist - k.ca;
+    const V4 vrel = (P.vel[j] - k.cb * cross(P.omega[j], k.n)) - (P.vel[i] + k.ca * cross(P.omega[i], k.n));
+    k.vn = dot(vrel, k.n);
+    k.vt = vrel - k.vn * k.n;
+    k.dtheta = dt * (P.omega[j] - P.omega[i]);
+    contact::BondLoads L = contact::bond_step(b, k, dist, dt);
+    if (b.broken) {
+      ++broke;
+      continue;
+    }
+    // The linear contact beside the bond, from the reference distance d0.
+    const double ov = b.d0 - dist;
+    if (ov > 0) {
+      const auto& prm = t.get(P.material[i], P.material[j]);
+      const auto ks = contact::stiffness(prm, std::min(pi.w, pj.w), pi.w + pj.w);
+      const double im = P.inv_mass_c[i] + P.inv_mass_c[j];
+      const double fn = contact::normal_force(prm, ks, ov, k.vn, im > 0 ? 1.0 / im : 0.0);
+      contact::tangential_force(prm, ks, k.n, k.vt, 0.5 * (dot(P.omega[i], k.n) + dot(P.omega[j], k.n)),
+                                dt, fn, b.contact_fs);
+      const V4 f = fn * k.n + b.contact_fs;
+      add(L.fb, f);
+      const V4 nxf = cross(k.n, b.contact_fs);
+      add(L.tb, (-k.cb) * nxf);
+      add(L.ta, (-k.ca) * nxf);
+    } else {
+      b.contact_fs = V4{};
+    }
+    add(P.force[j], L.fb);
+    sub(P.force[i], L.fb);
+    add(P.torque[j], L.tb);
+    add(P.torque[i], L.ta);
+  }
+  return broke;
+}
+
 void build_wall_candidates(const Particles& p, std::vector<Wall>& walls, double skin) {
   for (auto& w : walls) {
     std::unordered_map<std::int32_t, V4> old;
@@ -160,7 +208,7 @@ void wall_forces(Particles& P, std::vector<Wall>& walls, const ContactTable& t, 
       }
       const auto& prm = t.get(w.material, P.material[i]);
       const auto k = stiffness(prm, x.w, x.w);
-      const double a = x.w - ov;
+      const double a = x.w - 0.5 * ov; // contact point in the middle of the overlap
       const V4 vrel = (P.vel[i] - a * cross(P.omega[i], n)) - w.velocity;
       const double vn = dot(vrel, n);
       const V4 vt = vrel - vn * n;

@@ -14,10 +14,12 @@ void Particles::add(const V4& p, double radius, double m, int material_id, int b
   omega.push_back({0, 0, 0, moved_by_body ? 0.0 : 1.0 / inertia});
   force.push_back({});
   torque.push_back({});
+  fext.push_back({});
   inv_mass_c.push_back((f & kFixed) ? 0.0 : 1.0 / m);
   material.push_back(material_id);
   body.push_back(body_id);
   id.push_back(static_cast<std::int32_t>(id.size()));
+  index_of.push_back(id.back());
   flags.push_back(f);
 }
 
@@ -36,11 +38,19 @@ void Particles::permute(const std::vector<std::int32_t>& order) {
   apply(omega, order);
   apply(force, order);
   apply(torque, order);
+  apply(fext, order);
   apply(inv_mass_c, order);
   apply(material, order);
   apply(body, order);
   apply(id, order);
   apply(flags, order);
+  refresh_index();
+}
+
+void Particles::refresh_index() {
+  index_of.assign(id.size(), -1);
+  for (size_t i = 0; i < id.size(); ++i)
+    index_of[id[i]] = static_cast<std::int32_t>(i);
 }
 
 std::vector<std::int32_t> spatial_order(const Particles& p, double cell) {

@@ -4,12 +4,15 @@
 // state; the engine only holds the state and calls them in this order.
 #include "interlock/solver/interactions.hpp"
 
+#include <unordered_set>
+
 namespace interlock::solver {
 
 struct Engine {
   Particles p;
   NeighborList nl;
   std::vector<Wall> walls;
+  std::vector<contact::Bond> bonds;
   ContactTable table;
   V4 gravity{0, 0, -9.81, 0};
   double dt = 1e-6;
@@ -18,11 +21,22 @@ struct Engine {
   long steps = 0;
   int threads = 1;
   bool sort = true;   // re-sort spheres by position at each rebuild
+  int bonds_broken = 0;
+
 
   void step();
   void rebuild();
+  // Critical time step estimate (PHYSICS.md): min over spheres of sqrt(m/k_tran) and
+  // sqrt(I/k_rot), with the bonds' stiffnesses and, for contacts, max(current contacts, 1)
+  // contacts of a sphere's own size; times `safety`.
+  double critical_dt(double safety = 0.5) const;
   size_t sphere_contacts() const; // pairs in contact at the last force evaluation
   double kinetic_energy() const;
+
+private:
+  std::unordered_set<std::uint64_t> bonded_; // intact bonds, by stable ids
+  size_t bonds_seen_ = ~size_t{0};
+  void refresh_bonded();
 };
 
 } // namespace interlock::solver

@@ -2,6 +2,7 @@
 // Force loops: sphere-sphere contacts over the neighbour list, sphere-wall contacts over the
 // walls' candidate lists. Contact parameters come per material pair.
 #include "interlock/solver/contact/linear.hpp"
+#include "interlock/solver/contact/parallel_bond.hpp"
 #include "interlock/solver/neighbors.hpp"
 #include "interlock/solver/particles.hpp"
 #include "interlock/solver/walls.hpp"
@@ -28,6 +29,11 @@ struct ContactTable {
 // pair's second sphere go to per-thread buffers reduced in a fixed order (same result for the
 // same thread count).
 void pair_forces(Particles& p, NeighborList& nl, const ContactTable& t, double dt, int threads);
+
+// Parallel bonds, and the linear contact acting beside each intact bond, measured from the
+// distance at formation (PFC's reference gap: an assembly is stress-free when bonded).
+// Returns how many bonds broke in this step.
+int bond_forces(Particles& p, std::vector<contact::Bond>& bonds, const ContactTable& t, double dt);
 
 void build_wall_candidates(const Particles& p, std::vector<Wall>& walls, double skin);
 // Adds the walls' contact forces to the spheres, and their reactions to Wall::force.

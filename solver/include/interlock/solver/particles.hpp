@@ -15,6 +15,7 @@ struct Particles {
   std::vector<V4> omega;  // w: inverse moment of inertia
   std::vector<V4> force;  // w: unused
   std::vector<V4> torque; // w: unused
+  std::vector<V4> fext;   // applied external force (loads), N
   std::vector<double> inv_mass_c;   // contact inverse mass (the clump's for members; 0 fixed)
   std::vector<std::int32_t> material;
   std::vector<std::int32_t> body;   // -1 free sphere, else clump index
@@ -27,6 +28,9 @@ struct Particles {
   void add(const V4& p, double radius, double m, int material_id, int body_id, std::uint8_t f = 0);
   // Reorders every array by `order` (new index k holds old index order[k]).
   void permute(const std::vector<std::int32_t>& order);
+  // index_of[id] = current index (refreshed after each permutation)
+  std::vector<std::int32_t> index_of;
+  void refresh_index();
 };
 
 // Cell-order permutation: spheres sorted by the cell (of size `cell`) their centre lies in.

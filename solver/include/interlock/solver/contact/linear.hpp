@@ -29,12 +29,14 @@ inline Stiffness stiffness(const LinearParams& p, double rmin, double lsum) {
   return {kn, kn / p.kappa};
 }
 
-// Normal force magnitude on the contact (compression positive, never tension).
-// overlap > 0 in contact; vn = relative normal velocity (negative approaching).
+// Normal force on the contact, compression positive: the spring k_n overlap (never tension,
+// overlap > 0 in contact) plus the dashpot -gamma_n m_eff v_n over the whole overlap, as in
+// LAMMPS gran/hooke/history; so the closed-form restitution e = exp(-pi beta / sqrt(1 -
+// beta^2)) holds (near separation the sum can be slightly attractive). vn: relative normal
+// velocity, negative approaching.
 inline double normal_force(const LinearParams& p, const Stiffness& k, double overlap, double vn,
                            double meff) {
-  const double f = k.kn * overlap - p.gamma_n * meff * vn;
-  return f > 0 ? f : 0;
+  return k.kn * overlap - p.gamma_n * meff * vn;
 }
 
 // Tangential force update. `fs` (force on body B, in the contact plane of the previous step) is
@@ -56,7 +58,7 @@ inline bool tangential_force(const LinearParams& p, const Stiffness& k, const V4
   fs.x -= k.ks * vt.x * dt;
   fs.y -= k.ks * vt.y * dt;
   fs.z -= k.ks * vt.z * dt;
-  const double lim = p.mu * fn;
+  const double lim = p.mu * (fn > 0 ? fn : 0);
   const double m = norm(fs);
   if (m > lim) {
     const double s = m > 0 ? lim / m : 0;

@@ -1,0 +1,4 @@
+add_executable(verification_tests ../unit/main.cpp test_contact_closed_form.cpp
+  test_bond_closed_form.cpp)
+target_link_libraries(verification_tests PRIVATE interlock_solver interlock_gridgen Catch2::Catch2)
+catch_discover_tests(verification_tests)
