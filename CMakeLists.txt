@@ -28,6 +28,7 @@ add_subdirectory(core)
 add_subdirectory(gridgen)
 add_subdirectory(clumpgen)
 add_subdirectory(solver)
+add_subdirectory(postproc)
 
 if(INTERLOCK_BUILD_TESTS)
   find_package(Catch2 REQUIRED)

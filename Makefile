@@ -39,6 +39,8 @@ test: build
 bench: build
 	$(BUILD)/bench/bench_gridgen
 	$(BUILD)/bench/bench_clumpgen
+	$(BUILD)/bench/bench_postproc
+	bench/solver_vs_peers.sh $(BUILD)
 
 demo: build
 	@mkdir -p $(OUT)
@@ -47,7 +49,11 @@ demo: build
 	$(BUILD)/clumpgen/clumpgen synth --count 5 --seed 1 -o $(OUT)/gravel -q
 	$(BUILD)/clumpgen/clumpgen $(OUT)/gravel --ev 0.087 --threads $(JOBS) -o $(OUT)/clumps.h5 \
 	  --summary $(OUT)/clumps.csv --png $(OUT)/clumps_png --vtk $(OUT)/clumps_vtk
-	@echo "demo: wrote $(OUT)/grid.h5 (+ .vtp, .png) and $(OUT)/clumps.h5 (+ clumps.csv, clumps_png/, clumps_vtk/)"
+	$(BUILD)/solver/solver examples/01-settle-and-servo/scene.toml -o $(OUT)/settle.h5 --vtk $(OUT)/settle_vtk -q
+	$(BUILD)/postproc/postproc curves $(OUT)/settle.h5 --x time --y wall.top.normal_stress -o $(OUT)/settle -q
+	$(BUILD)/postproc/postproc roses $(OUT)/settle.h5 --contacts aggregate -o $(OUT)/settle
+	@echo "demo: wrote $(OUT)/grid.h5 (+ .vtp, .png), $(OUT)/clumps.h5 (+ clumps.csv, clumps_png/, clumps_vtk/),"
+	@echo "      $(OUT)/settle.h5 (+ settle_vtk/run.pvd) and $(OUT)/settle/ (curve and roses, CSV + PNG)"
 
 clean:
 	rm -rf $(BUILD) $(OUT)

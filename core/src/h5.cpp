@@ -96,6 +96,18 @@ H5File H5File::open(const std::string& path) {
   return H5File(id, path);
 }
 
+H5File H5File::open_rw(const std::string& path) {
+  const hid_t id = H5Fopen(path.c_str(), H5F_ACC_RDWR, H5P_DEFAULT);
+  if (id < 0)
+    fail(path, "cannot open HDF5 file for writing");
+  return H5File(id, path);
+}
+
+void H5File::remove(const std::string& path) {
+  if (exists(path))
+    H5Ldelete(id_, path.c_str(), H5P_DEFAULT);
+}
+
 H5File::H5File(H5File&& o) noexcept : id_(o.id_), path_(std::move(o.path_)) { o.id_ = -1; }
 
 H5File::~H5File() {

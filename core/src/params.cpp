@@ -19,7 +19,7 @@ void ParamSet::add(ParamSpec s) {
   values_.emplace_back();
   const ParamSpec& spec = specs_.back();
   if (spec.kind == ParamKind::Text)
-    values_.back() = Value{0.0, spec.default_text, spec.default_text, false};
+    values_.back() = Value{0.0, {}, spec.default_text, spec.default_text, false};
   else
     assign(spec, values_.back(), spec.default_text, "default of " + spec.key);
   values_.back().explicit_set = false;
@@ -66,6 +66,18 @@ void ParamSet::text(const std::string& key, const std::string& def, const std::s
   ParamSpec s;
   s.key = key;
   s.kind = ParamKind::Text;
+  s.doc = doc;
+  s.default_text = def;
+  add(std::move(s));
+}
+
+void ParamSet::vec3(const std::string& key, const std::string& def, Dim dim,
+                    const std::string& cli_unit, const std::string& doc) {
+  ParamSpec s;
+  s.key = key;
+  s.kind = ParamKind::Vec3;
+  s.dim = dim;
+  s.cli_unit = cli_unit;
   s.doc = doc;
   s.default_text = def;
   add(std::move(s));
@@ -121,6 +133,23 @@ void ParamSet::assign(const ParamSpec& s, Value& v, const std::string& text,
     break;
   }
   case ParamKind::Text: v.text = text; break;
+  case ParamKind::Vec3: {
+    std::string t = text;
+    for (char& c : t)
+      if (c == ',' || c == '[' || c == ']')
+        c = ' ';
+    std::istringstream in(t);
+    std::string a, b, c, unit;
+    in >> a >> b >> c;
+    std::getline(in, unit);
+    if (c.empty())
+      fail(where, "expected three numbers, e.g. \"0 0 1\"");
+    const std::string u = unit.find_first_not_of(' ') == std::string::npos ? "" : unit;
+    v.v3 = {parse_quantity(a + " " + u, s.dim, s.cli_unit, where),
+            parse_quantity(b + " " + u, s.dim, s.cli_unit, where),
+            parse_quantity(c + " " + u, s.dim, s.cli_unit, where)};
+    break;
+  }
   }
   v.given = text;
   v.explicit_set = true;
@@ -149,6 +178,17 @@ void flatten(const toml::table& t, const std::string& prefix,
       out.emplace_back(key, fmt::format("{:.17g}", f->get()));
     } else if (const auto* b = node.as_boolean()) {
       out.emplace_back(key, b->get() ? "1" : "0");
+    } else if (const auto* arr = node.as_array()) {
+      std::string joined;
+      for (const auto& el : *arr) {
+        if (const auto* i = el.as_integer())
+          joined += (joined.empty() ? "" : " ") + std::to_string(i->get());
+        else if (const auto* f = el.as_floating_point())
+          joined += (joined.empty() ? "" : " ") + fmt::format("{:.17g}", f->get());
+        else
+          fail(source, key, "[...]", "arrays may hold numbers only");
+      }
+      out.emplace_back(key, joined);
     } else {
       fail(source, key, "?", "arrays and dates are not accepted here");
     }
@@ -199,6 +239,12 @@ long ParamSet::get_int(const std::string& key) const {
   return static_cast<long>(values_[index_.at(key)].number);
 }
 
+std::array<double, 3> ParamSet::get_vec3(const std::string& key) const {
+  if (spec(key).kind != ParamKind::Vec3)
+    throw Error("internal: parameter '" + key + "' is not a vector");
+  return values_[index_.at(key)].v3;
+}
+
 const std::string& ParamSet::get_text(const std::string& key) const {
   const auto& s = spec(key);
   if (s.kind != ParamKind::Choice && s.kind != ParamKind::Text)
@@ -223,6 +269,10 @@ std::string ParamSet::to_toml() const {
     case ParamKind::Integer: out += fmt::format("\"{}\" = {}\n", s.key, v.number); break;
     case ParamKind::Choice:
     case ParamKind::Text: out += fmt::format("\"{}\" = \"{}\"\n", s.key, v.text); break;
+    case ParamKind::Vec3:
+      out += fmt::format("\"{}\" = [{:.17g}, {:.17g}, {:.17g}] # {}\n", s.key, v.v3[0], v.v3[1],
+                         v.v3[2], si_unit(s.dim));
+      break;
     }
   }
   return out;
@@ -246,6 +296,8 @@ std::string range_text(const ParamSpec& s) {
     return r;
   }
   case ParamKind::Text: return "[text]";
+  case ParamKind::Vec3:
+    return fmt::format("[{}] x y z", s.cli_unit.empty() ? si_unit(s.dim) : s.cli_unit);
   }
   return "";
 }

@@ -63,6 +63,106 @@ Provenance read_provenance(const H5File& f, const std::string& expected_format) 
   return p;
 }
 
+void write_tag_table(H5File& f, const std::string& p, const std::vector<SphereTags>& tags) {
+  std::vector<std::int32_t> element;
+  std::vector<std::int8_t> kind, family, lateral, edge, layer, clamp;
+  std::vector<double> u;
+  for (const auto& t : tags) {
+    element.push_back(t.element);
+    kind.push_back(static_cast<std::int8_t>(t.kind));
+    family.push_back(static_cast<std::int8_t>(t.family));
+    u.push_back(t.u);
+    lateral.push_back(t.lateral);
+    edge.push_back(t.edge ? 1 : 0);
+    layer.push_back(static_cast<std::int8_t>(t.layer));
+    clamp.push_back(t.clamp ? 1 : 0);
+  }
+  f.write(p + "/element", element);
+  f.write(p + "/kind", kind);
+  f.write(p + "/family", family);
+  f.write(p + "/u", u);
+  f.write(p + "/lateral", lateral);
+  f.write(p + "/edge", edge);
+  f.write(p + "/layer", layer);
+  f.write(p + "/clamp", clamp);
+}
+
+std::vector<SphereTags> read_tag_table(const H5File& f, const std::string& p) {
+  const auto element = f.read_i32(p + "/element");
+  const auto kind = f.read_i8(p + "/kind"), family = f.read_i8(p + "/family"),
+             lateral = f.read_i8(p + "/lateral"), edge = f.read_i8(p + "/edge"),
+             layer = f.read_i8(p + "/layer"), clamp = f.read_i8(p + "/clamp");
+  const auto u = f.read_f64(p + "/u");
+  const size_t n = element.size();
+  for (size_t m : {kind.size(), family.size(), lateral.size(), edge.size(), layer.size(), clamp.size(), u.size()})
+    if (m != n)
+      fail(f.path(), p + ": tag tables of different lengths");
+  std::vector<SphereTags> out(n);
+  for (size_t k = 0; k < n; ++k) {
+    auto& t = out[k];
+    t.element = element[k];
+    t.kind = static_cast<ElementKind>(kind[k]);
+    t.family = static_cast<Family>(family[k]);
+    t.u = u[k];
+    t.lateral = lateral[k];
+    t.edge = edge[k] != 0;
+    t.layer = static_cast<Layer>(layer[k]);
+    t.clamp = clamp[k] != 0;
+  }
+  return out;
+}
+
+void write_element_tables(H5File& f, const std::string& p, const std::vector<Junction>& js,
+                          const std::vector<Rib>& ribs) {
+  std::vector<double> jc, axis;
+  std::vector<std::int32_t> rj;
+  std::vector<std::int8_t> rf;
+  for (const auto& j : js)
+    jc.insert(jc.end(), j.centre.begin(), j.centre.end());
+  for (const auto& r : ribs) {
+    rf.push_back(static_cast<std::int8_t>(r.family));
+    rj.insert(rj.end(), {r.junction_a, r.junction_b});
+    axis.insert(axis.end(), {r.start[0], r.start[1], r.start[2], r.end[0], r.end[1], r.end[2]});
+  }
+  f.write(p + "/junction_centre", jc, 3);
+  f.write(p + "/rib_family", rf);
+  f.write(p + "/rib_junctions", rj, 2);
+  f.write(p + "/rib_axis", axis, 6);
+}
+
+void read_element_tables(const H5File& f, const std::string& p, std::vector<Junction>& js,
+                         std::vector<Rib>& ribs) {
+  const auto jc = f.read_f64(p + "/junction_centre");
+  for (size_t j = 0; 3 * j + 2 < jc.size(); ++j)
+    js.push_back(Junction{{jc[3 * j], jc[3 * j + 1], jc[3 * j + 2]}});
+  const auto rf = f.read_i8(p + "/rib_family");
+  const auto rj = f.read_i32(p + "/rib_junctions");
+  const auto ax = f.read_f64(p + "/rib_axis");
+  if (rj.size() != 2 * rf.size() || ax.size() != 6 * rf.size())
+    fail(f.path(), p + ": rib tables disagree in length");
+  for (size_t r = 0; r < rf.size(); ++r) {
+    Rib rib;
+    rib.family = static_cast<Family>(rf[r]);
+    rib.junction_a = rj[2 * r];
+    rib.junction_b = rj[2 * r + 1];
+    rib.start = {ax[6 * r], ax[6 * r + 1], ax[6 * r + 2]};
+    rib.end = {ax[6 * r + 3], ax[6 * r + 4], ax[6 * r + 5]};
+    ribs.push_back(rib);
+  }
+}
+
+void write_grid_tags(H5File& f, const std::string& name, int first_id,
+                     const std::vector<SphereTags>& tags, const std::vector<Junction>& junctions,
+                     const std::vector<Rib>& ribs) {
+  const std::string p = "/grids/" + name;
+  f.group(p);
+  const std::string prev = f.has_attr("/grids", "names") ? f.attr_text("/grids", "names") : "";
+  f.attr("/grids", "names", prev.empty() ? name : prev + "\n" + name);
+  f.attr(p, "first_id", static_cast<double>(first_id));
+  write_tag_table(f, p + "/tags", tags);
+  write_element_tables(f, p + "/elements", junctions, ribs);
+}
+
 void write_specimen(const std::string& path, const Specimen& s) {
   AtomicPath out(path);
   {
@@ -70,33 +170,12 @@ void write_specimen(const std::string& path, const Specimen& s) {
     write_provenance(f, "interlock.specimen", s.provenance);
     f.attr("/", "grid_type", s.grid_type);
 
-    const size_t n = s.spheres.size();
-    std::vector<double> pos, u;
-    std::vector<std::int32_t> element;
-    std::vector<std::int8_t> kind, family, lateral, edge, layer, clamp;
-    pos.reserve(3 * n);
-    for (size_t i = 0; i < n; ++i) {
-      const auto& t = s.spheres.tag[i];
-      pos.insert(pos.end(), s.spheres.pos[i].begin(), s.spheres.pos[i].end());
-      element.push_back(t.element);
-      kind.push_back(static_cast<std::int8_t>(t.kind));
-      family.push_back(static_cast<std::int8_t>(t.family));
-      u.push_back(t.u);
-      lateral.push_back(t.lateral);
-      edge.push_back(t.edge ? 1 : 0);
-      layer.push_back(static_cast<std::int8_t>(t.layer));
-      clamp.push_back(t.clamp ? 1 : 0);
-    }
+    std::vector<double> pos;
+    for (const auto& p : s.spheres.pos)
+      pos.insert(pos.end(), p.begin(), p.end());
     f.write("/spheres/position", pos, 3);
     f.write("/spheres/radius", s.spheres.radius);
-    f.write("/spheres/element", element);
-    f.write("/spheres/kind", kind);
-    f.write("/spheres/family", family);
-    f.write("/spheres/u", u);
-    f.write("/spheres/lateral", lateral);
-    f.write("/spheres/edge", edge);
-    f.write("/spheres/layer", layer);
-    f.write("/spheres/clamp", clamp);
+    write_tag_table(f, "/spheres", s.spheres.tag);
     f.attr("/spheres", "units", "position m, radius m, u -");
 
     std::vector<std::int32_t> pairs;
@@ -122,22 +201,7 @@ void write_specimen(const std::string& path, const Specimen& s) {
     f.attr("/material", "friction", s.material.friction);
     f.attr("/material", "local_damping", s.material.local_damping);
 
-    std::vector<double> jc, axis;
-    std::vector<std::int32_t> rj;
-    std::vector<std::int8_t> rf;
-    for (const auto& j : s.junctions)
-      jc.insert(jc.end(), j.centre.begin(), j.centre.end());
-    for (const auto& r : s.ribs) {
-      rf.push_back(static_cast<std::int8_t>(r.family));
-      rj.push_back(r.junction_a);
-      rj.push_back(r.junction_b);
-      axis.insert(axis.end(), r.start.begin(), r.start.end());
-      axis.insert(axis.end(), r.end.begin(), r.end.end());
-    }
-    f.write("/elements/junction_centre", jc, 3);
-    f.write("/elements/rib_family", rf);
-    f.write("/elements/rib_junctions", rj, 2);
-    f.write("/elements/rib_axis", axis, 6);
+    write_element_tables(f, "/elements", s.junctions, s.ribs);
 
     std::string names;
     std::vector<double> values;
@@ -163,23 +227,9 @@ Specimen read_specimen(const std::string& path) {
     fail(path, "/spheres/position must have 3 columns");
   const size_t n = pos.size() / 3;
   const auto radius = f.read_f64("/spheres/radius");
-  const auto element = f.read_i32("/spheres/element");
-  const auto kind = f.read_i8("/spheres/kind");
-  const auto family = f.read_i8("/spheres/family");
-  const auto u = f.read_f64("/spheres/u");
-  const auto lateral = f.read_i8("/spheres/lateral");
-  const auto edge = f.read_i8("/spheres/edge");
-  const auto layer = f.read_i8("/spheres/layer");
-  const auto clamp = f.read_i8("/spheres/clamp");
+  const auto tags = read_tag_table(f, "/spheres");
   expect_size(path, "/spheres/radius", radius, n);
-  expect_size(path, "/spheres/element", element, n);
-  expect_size(path, "/spheres/kind", kind, n);
-  expect_size(path, "/spheres/family", family, n);
-  expect_size(path, "/spheres/u", u, n);
-  expect_size(path, "/spheres/lateral", lateral, n);
-  expect_size(path, "/spheres/edge", edge, n);
-  expect_size(path, "/spheres/layer", layer, n);
-  expect_size(path, "/spheres/clamp", clamp, n);
+  expect_size(path, "/spheres tags", tags, n);
   for (size_t i = 0; i < n; ++i) {
     const Vec3 p{pos[3 * i], pos[3 * i + 1], pos[3 * i + 2]};
     if (!std::isfinite(p[0]) || !std::isfinite(p[1]) || !std::isfinite(p[2]))
@@ -187,16 +237,7 @@ Specimen read_specimen(const std::string& path) {
     if (!(radius[i] > 0) || !std::isfinite(radius[i]))
       fail(path, "/spheres/radius[" + std::to_string(i) + "]", std::to_string(radius[i]),
            "must be a positive finite radius");
-    SphereTags t;
-    t.element = element[i];
-    t.kind = static_cast<ElementKind>(kind[i]);
-    t.family = static_cast<Family>(family[i]);
-    t.u = u[i];
-    t.lateral = lateral[i];
-    t.edge = edge[i] != 0;
-    t.layer = static_cast<Layer>(layer[i]);
-    t.clamp = clamp[i] != 0;
-    s.spheres.add(p, radius[i], t);
+    s.spheres.add(p, radius[i], tags[i]);
   }
 
   const auto pairs = f.read_i32("/bonds/pairs", &cols);
@@ -233,23 +274,7 @@ Specimen read_specimen(const std::string& path) {
   s.material.friction = f.attr_number("/material", "friction");
   s.material.local_damping = f.attr_number("/material", "local_damping");
 
-  const auto jc = f.read_f64("/elements/junction_centre");
-  for (size_t j = 0; 3 * j + 2 < jc.size(); ++j)
-    s.junctions.push_back(Junction{{jc[3 * j], jc[3 * j + 1], jc[3 * j + 2]}});
-  const auto rf = f.read_i8("/elements/rib_family");
-  const auto rj = f.read_i32("/elements/rib_junctions");
-  const auto ax = f.read_f64("/elements/rib_axis");
-  if (rj.size() != 2 * rf.size() || ax.size() != 6 * rf.size())
-    fail(path, "/elements rib tables disagree in length");
-  for (size_t r = 0; r < rf.size(); ++r) {
-    Rib rib;
-    rib.family = static_cast<Family>(rf[r]);
-    rib.junction_a = rj[2 * r];
-    rib.junction_b = rj[2 * r + 1];
-    rib.start = {ax[6 * r], ax[6 * r + 1], ax[6 * r + 2]};
-    rib.end = {ax[6 * r + 3], ax[6 * r + 4], ax[6 * r + 5]};
-    s.ribs.push_back(rib);
-  }
+  read_element_tables(f, "/elements", s.junctions, s.ribs);
   for (size_t i = 0; i < n; ++i) {
     const auto& t = s.spheres.tag[i];
     const size_t lim = t.kind == ElementKind::Junction ? s.junctions.size() : s.ribs.size();

@@ -94,8 +94,18 @@ void Engine::step() {
   }
   wall_forces(p, walls, table, dt);
   integrate_spheres(p, gravity, dt, alpha);
-  for (auto& w : walls)
+  if (!clumps.empty())
+    integrate_clumps(p, clumps, gravity, dt, alpha);
+  for (auto& w : walls) {
+    if (w.servo) {
+      // Stress control along the normal: approach while the spheres push less than the target.
+      const double stress = -dot(w.force, w.normal) / w.servo_area;
+      const double vn = std::clamp(w.servo_gain * (w.servo_target - stress), -w.servo_max_speed,
+                                   w.servo_max_speed);
+      w.velocity = vn * w.normal;
+    }
     w.point = w.point + dt * w.velocity;
+  }
   time += dt;
   ++steps;
 }
@@ -114,6 +124,8 @@ double Engine::kinetic_energy() const {
       continue;
     e += 0.5 * dot(p.vel[i], p.vel[i]) / p.vel[i].w + 0.5 * dot(p.omega[i], p.omega[i]) / p.omega[i].w;
   }
+  for (const auto& c : clumps)
+    e += c.kinetic_energy();
   return e;
 }
 

@@ -38,6 +38,10 @@ void integrate_spheres(Particles& p, const V4& g, double dt, double alpha) {
     w.x += dt * tx * w.w;
     w.y += dt * ty * w.w;
     w.z += dt * tz * w.w;
+    V4& r = p.rot[i];
+    r.x += dt * w.x;
+    r.y += dt * w.y;
+    r.z += dt * w.z;
   }
 }
 

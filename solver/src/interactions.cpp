@@ -154,6 +154,55 @@ int bond_forces(Particles& P, std::vector<contact::Bond>& bonds, const ContactTa
   return broke;
 }
 
+ContactSnapshot contact_snapshot(const Particles& P, const NeighborList& nl,
+                                 const std::vector<Wall>& walls, const ContactTable& t) {
+  ContactSnapshot c;
+  auto push = [&](int a, int b, int kind, const V4& pt, const V4& n, double fn, const V4& fs) {
+    c.ids.insert(c.ids.end(), {a, b});
+    c.kind.push_back(static_cast<std::int8_t>(kind));
+    c.point.insert(c.point.end(), {pt.x, pt.y, pt.z});
+    c.normal.insert(c.normal.end(), {n.x, n.y, n.z});
+    c.fn.push_back(fn);
+    c.fs.insert(c.fs.end(), {fs.x, fs.y, fs.z});
+  };
+  for (size_t i = 0; i + 1 < nl.start.size(); ++i)
+    for (int k = nl.start[i]; k < nl.start[i + 1]; ++k) {
+      if (nl.fs[k].w == 0)
+        continue;
+      const int j = nl.j[k];
+      const V4 d = P.pos[j] - P.pos[i];
+      const double dist = norm(d), ov = P.pos[i].w + P.pos[j].w - dist;
+      if (ov <= 0)
+        continue;
+      const V4 n = (1.0 / dist) * d;
+      const auto& prm = t.get(P.material[i], P.material[j]);
+      const auto ks = stiffness(prm, std::min(P.pos[i].w, P.pos[j].w), P.pos[i].w + P.pos[j].w);
+      const double vn = dot(P.vel[j] - P.vel[i], n);
+      const double im = P.inv_mass_c[i] + P.inv_mass_c[j];
+      push(P.id[i], P.id[j], 0, P.pos[i] + (P.pos[i].w - 0.5 * ov) * n, n,
+           normal_force(prm, ks, ov, vn, im > 0 ? 1.0 / im : 0.0), nl.fs[k]);
+    }
+  for (size_t w = 0; w < walls.size(); ++w) {
+    const Wall& W = walls[w];
+    for (size_t k = 0; k < W.cand.size(); ++k) {
+      if (W.fs[k].w == 0)
+        continue;
+      const int i = W.cand[k];
+      const V4& x = P.pos[i];
+      V4 n;
+      double ov;
+      if (!W.touch(x, n, ov))
+        continue;
+      const auto& prm = t.get(W.material, P.material[i]);
+      const auto ks = stiffness(prm, x.w, x.w);
+      const double vn = dot(P.vel[i] - W.velocity, n);
+      push(P.id[i], static_cast<int>(w), 1, x - (x.w - 0.5 * ov) * n, n,
+           normal_force(prm, ks, ov, vn, P.inv_mass_c[i] > 0 ? 1.0 / P.inv_mass_c[i] : 0.0), W.fs[k]);
+    }
+  }
+  return c;
+}
+
 void build_wall_candidates(const Particles& p, std::vector<Wall>& walls, double skin) {
   for (auto& w : walls) {
     std::unordered_map<std::int32_t, V4> old;
@@ -188,23 +237,9 @@ void wall_forces(Particles& P, std::vector<Wall>& walls, const ContactTable& t, 
       const V4& x = P.pos[i];
       V4 n;
       double ov;
-      if (w.finite()) {
-        const V4 d = x - w.closest(x);
-        const double dist = norm(d);
-        if (dist >= x.w || dist <= 0) {
-          w.fs[c] = V4{};
-          continue;
-        }
-        n = (1.0 / dist) * d;
-        ov = x.w - dist;
-      } else {
-        const double dn = dot(x - w.point, w.normal);
-        if (dn >= x.w) {
-          w.fs[c] = V4{};
-          continue;
-        }
-        n = w.normal;
-        ov = x.w - dn;
+      if (!w.touch(x, n, ov)) {
+        w.fs[c] = V4{};
+        continue;
       }
       const auto& prm = t.get(w.material, P.material[i]);
       const auto k = stiffness(prm, x.w, x.w);

@@ -15,6 +15,7 @@ void Particles::add(const V4& p, double radius, double m, int material_id, int b
   force.push_back({});
   torque.push_back({});
   fext.push_back({});
+  rot.push_back({});
   inv_mass_c.push_back((f & kFixed) ? 0.0 : 1.0 / m);
   material.push_back(material_id);
   body.push_back(body_id);
@@ -39,6 +40,7 @@ void Particles::permute(const std::vector<std::int32_t>& order) {
   apply(force, order);
   apply(torque, order);
   apply(fext, order);
+  apply(rot, order);
   apply(inv_mass_c, order);
   apply(material, order);
   apply(body, order);

@@ -13,4 +13,22 @@ V4 Wall::closest(const V4& x) const {
   return point + a * u + b * v;
 }
 
+bool Wall::touch(const V4& x, V4& n, double& ov) const {
+  if (finite()) {
+    const V4 d = x - closest(x);
+    const double dist = norm(d);
+    if (dist >= x.w || dist <= 0)
+      return false;
+    n = (1.0 / dist) * d;
+    ov = x.w - dist;
+    return true;
+  }
+  const double dn = dot(x - point, normal);
+  if (dn >= x.w)
+    return false;
+  n = normal;
+  ov = x.w - dn;
+  return true;
+}
+
 } // namespace interlock::solver

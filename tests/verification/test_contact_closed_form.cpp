@@ -131,6 +131,7 @@ TEST_CASE("oblique impact on a wall: sticking regime, tangential spring with kap
 }
 
 namespace {
+double last_rotation = 0; // accumulated rotation of the last incline run, rad
 double incline_distance(double theta, double mu, double t_end) {
   const double r = 0.005, m = sphere_mass(r), kn = 1e6;
   Engine e = engine(kn, kn, 2 * std::sqrt(kn / m), mu, 2e-6); // critically damped normal
@@ -144,6 +145,7 @@ double incline_distance(double theta, double mu, double t_end) {
   for (long s = 0; s < steps; ++s)
     e.step();
   const V4 down{std::cos(theta), 0, std::sin(theta), 0}; // down-slope is -down
+  last_rotation = std::abs(e.p.rot[0].y);
   return -dot(e.p.pos[0] - x0, down);
 }
 } // namespace
@@ -152,8 +154,9 @@ TEST_CASE("sphere on an incline: rolls at 5/7 g sin(theta) below the slip limit,
           "[verification][contact]") {
   const double g = 9.81, t = 0.2;
   const double th_roll = 10 * kPi / 180, mu_roll = 0.5; // tan 10 deg = 0.18 < 3.5 mu
-  CHECK(incline_distance(th_roll, mu_roll, t) ==
-        Approx(0.5 * 5.0 / 7.0 * g * std::sin(th_roll) * t * t).epsilon(0.01));
+  const double rolled = incline_distance(th_roll, mu_roll, t);
+  CHECK(rolled == Approx(0.5 * 5.0 / 7.0 * g * std::sin(th_roll) * t * t).epsilon(0.01));
+  CHECK(last_rotation == Approx(rolled / 0.005).epsilon(0.01)); // rolling without slip: s / R
   const double th_slide = 30 * kPi / 180, mu_slide = 0.1; // tan 30 deg = 0.58 > 0.35
   CHECK(incline_distance(th_slide, mu_slide, t) ==
         Approx(0.5 * g * (std::sin(th_slide) - mu_slide * std::cos(th_slide)) * t * t).epsilon(0.01));

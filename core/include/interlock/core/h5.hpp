@@ -11,6 +11,8 @@ class H5File {
 public:
   static H5File create(const std::string& path);
   static H5File open(const std::string& path);
+  static H5File open_rw(const std::string& path);
+  void remove(const std::string& path); // unlink a dataset or group if present
   H5File(H5File&& o) noexcept;
   H5File& operator=(H5File&&) = delete;
   H5File(const H5File&) = delete;

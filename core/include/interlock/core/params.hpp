@@ -4,6 +4,7 @@
 // Markdown reference in docs/, and records the full parameter set in every output file.
 #include "interlock/core/units.hpp"
 
+#include <array>
 #include <limits>
 #include <map>
 #include <string>
@@ -11,7 +12,7 @@
 
 namespace interlock {
 
-enum class ParamKind { Real, Integer, Choice, Text };
+enum class ParamKind { Real, Integer, Choice, Text, Vec3 };
 
 struct ParamSpec {
   std::string key;
@@ -35,6 +36,9 @@ public:
   void choice(const std::string& key, const std::string& def, std::vector<std::string> choices,
               const std::string& doc);
   void text(const std::string& key, const std::string& def, const std::string& doc);
+  // Three numbers "x y z" (or a TOML array) with an optional unit after them: "0 0 -9.81".
+  void vec3(const std::string& key, const std::string& def, Dim dim, const std::string& cli_unit,
+            const std::string& doc);
 
   // Setting values; `source` names where the value came from (a file, "command line").
   void set(const std::string& key, const std::string& value, const std::string& source);
@@ -46,6 +50,7 @@ public:
   double get_real(const std::string& key) const;
   long get_int(const std::string& key) const;
   const std::string& get_text(const std::string& key) const;
+  std::array<double, 3> get_vec3(const std::string& key) const;
 
   const std::vector<ParamSpec>& specs() const { return specs_; }
   std::string value_text(const std::string& key) const; // as the user gave it, or the default
@@ -57,6 +62,7 @@ public:
 private:
   struct Value {
     double number = 0.0;
+    std::array<double, 3> v3{};
     std::string text;
     std::string given;
     bool explicit_set = false;

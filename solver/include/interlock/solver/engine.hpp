@@ -2,6 +2,7 @@
 // One DEM time step, in order: (re-sort and) rebuild neighbours when stale, clear forces,
 // sphere-sphere contacts, walls, integration, wall motion. The parts are free functions on the
 // state; the engine only holds the state and calls them in this order.
+#include "interlock/solver/bodies/clump.hpp"
 #include "interlock/solver/interactions.hpp"
 
 #include <unordered_set>
@@ -13,6 +14,7 @@ struct Engine {
   NeighborList nl;
   std::vector<Wall> walls;
   std::vector<contact::Bond> bonds;
+  std::vector<Clump> clumps;
   ContactTable table;
   V4 gravity{0, 0, -9.81, 0};
   double dt = 1e-6;
@@ -32,6 +34,7 @@ struct Engine {
   double critical_dt(double safety = 0.5) const;
   size_t sphere_contacts() const; // pairs in contact at the last force evaluation
   double kinetic_energy() const;
+  void after_load() { refresh_bonded(); } // derived state after a checkpoint is read
 
 private:
   std::unordered_set<std::uint64_t> bonded_; // intact bonds, by stable ids

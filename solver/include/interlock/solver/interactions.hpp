@@ -35,6 +35,17 @@ void pair_forces(Particles& p, NeighborList& nl, const ContactTable& t, double d
 // Returns how many bonds broke in this step.
 int bond_forces(Particles& p, std::vector<contact::Bond>& bonds, const ContactTable& t, double dt);
 
+// Every contact as it stands (for frames): ids (sphere ids, or sphere id and wall index),
+// kind 0 sphere-sphere / 1 sphere-wall, contact point, normal (from the first to the second),
+// normal force (compression positive) and shear force on the second body.
+struct ContactSnapshot {
+  std::vector<std::int32_t> ids;
+  std::vector<std::int8_t> kind;
+  std::vector<double> point, normal, fn, fs;
+};
+ContactSnapshot contact_snapshot(const Particles& p, const NeighborList& nl,
+                                 const std::vector<Wall>& walls, const ContactTable& t);
+
 void build_wall_candidates(const Particles& p, std::vector<Wall>& walls, double skin);
 // Adds the walls' contact forces to the spheres, and their reactions to Wall::force.
 void wall_forces(Particles& p, std::vector<Wall>& walls, const ContactTable& t, double dt);

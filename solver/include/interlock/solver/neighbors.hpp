@@ -23,9 +23,9 @@ public:
   void build(const Particles& p, const std::function<bool(int, int)>& excluded);
   size_t entries() const { return j.size(); }
 
-private:
+  // Positions and ids at the last build (entries refer to those indices); kept for checkpoints.
   std::vector<V4> pos0_;
-  std::vector<std::int32_t> old_id_; // ids at the last build (entries refer to those indices)
+  std::vector<std::int32_t> old_id_;
 };
 
 } // namespace interlock::solver

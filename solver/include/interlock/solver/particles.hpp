@@ -16,6 +16,7 @@ struct Particles {
   std::vector<V4> force;  // w: unused
   std::vector<V4> torque; // w: unused
   std::vector<V4> fext;   // applied external force (loads), N
+  std::vector<V4> rot;    // accumulated rotation, integral of omega dt (rad), as PFC reports it
   std::vector<double> inv_mass_c;   // contact inverse mass (the clump's for members; 0 fixed)
   std::vector<std::int32_t> material;
   std::vector<std::int32_t> body;   // -1 free sphere, else clump index

@@ -36,6 +36,9 @@ struct Wall {
   bool finite() const { return std::isfinite(half_u) || std::isfinite(half_v); }
   // Closest point of the wall to x; `inside` false when x is behind a one-sided plane.
   V4 closest(const V4& x) const;
+  // Contact of a sphere (centre x, radius x.w) with the wall: normal from the wall to the
+  // sphere and overlap; false when they do not touch.
+  bool touch(const V4& x, V4& n, double& overlap) const;
 };
 
 } // namespace interlock::solver

@@ -1,0 +1,88 @@
+// postproc ANALYSIS run.h5 [options]: thin main over the analyses registry.
+#include "interlock/core/error.hpp"
+#include "interlock/core/tool.hpp"
+#include "interlock/core/units.hpp"
+#include "interlock/core/version.hpp"
+#include "interlock/postproc/analyses.hpp"
+
+#include <iostream>
+
+int main(int argc, char** argv) {
+  using namespace interlock;
+  using namespace interlock::postproc;
+  CLI::App app{"postproc: what the papers measure, from a run file. Tables (CSV, units in the "
+               "headers) and figures (PNG) go to --output (a folder).",
+               "postproc"};
+  app.set_version_flag("--version", std::string(version()));
+  app.require_subcommand(1);
+  Options o;
+  std::string run_path, slice = "5 mm", section_y = "0 m", section_half = "10 mm", zlo, zhi,
+                        grid_z, d50, height_bin = "10 mm";
+  for (const auto& a : analyses()) {
+    auto* s = app.add_subcommand(a.name, a.doc);
+    s->add_option("run", run_path, "run file (run.h5)")->required();
+    s->add_option("-o,--output", o.out_dir, "output folder")->capture_default_str();
+    s->add_option("--frame", o.frame, "frame index (default: the last)");
+    s->add_option("--time", o.time, "the frame nearest this time, s");
+    s->add_flag("-q,--quiet", o.quiet, "print nothing but errors");
+    const std::string n = a.name;
+    if (n == "rib-strain" || n == "junction-strain" || n == "rib-rotation" || n == "resistance")
+      s->add_option("--grid", o.grid, "grid name (default: the only one)");
+    if (n == "rib-strain" || n == "junction-strain")
+      s->add_option("--family", o.family, "rib family: MD, CMD, diagA, diagB")->capture_default_str();
+    if (n == "roses") {
+      s->add_option("--plane", o.plane, "projection plane: xz, xy, yz")->capture_default_str();
+      s->add_option("--bin", o.bin_deg, "bin width, degrees (divides 360)")->capture_default_str();
+      s->add_option("--contacts", o.contacts, "all, aggregate, grid, wall")->capture_default_str();
+      s->add_option("--z-lo", zlo, "region: lowest contact height (\"80 mm\")");
+      s->add_option("--z-hi", zhi, "region: highest contact height");
+    }
+    if (n == "shear-band") {
+      s->add_option("--slice", slice, "slice thickness")->capture_default_str();
+      s->add_option("--threshold", o.threshold, "curvature threshold, 1/unit")->capture_default_str();
+      s->add_option("--unit", o.unit, "length unit of profile and curvature: mm or m")->capture_default_str();
+      s->add_option("--grid-z", grid_z, "grid level (default: mean height of the grid spheres)");
+      s->add_option("--d50", d50, "D50 for thickness in D50 (default: mean sphere diameter)");
+    }
+    if (n == "resistance") {
+      s->add_option("--alpha-c", o.alpha_c_deg, "critical angle, degrees")->capture_default_str();
+      s->add_option("--clamp-series", o.clamp_series, "series of the clamp force on the grid along x");
+      s->add_option("--total-series", o.total_series, "series of the total shear force")->required();
+    }
+    if (n == "fields") {
+      s->add_option("--field", o.field, "section, wall or plate")->capture_default_str();
+      s->add_option("--section-y", section_y, "section plane y")->capture_default_str();
+      s->add_option("--half", section_half, "section half-thickness")->capture_default_str();
+      s->add_option("--wall", o.wall, "wall index (order of the scene's wall names)");
+      s->add_option("--height-bin", height_bin, "height bins of the wall force")->capture_default_str();
+      s->add_option("--plate-body", o.plate_body, "clump index of the plate");
+    }
+    if (n == "curves") {
+      s->add_option("--x", o.x_series, "series on the x axis")->required();
+      s->add_option("--y", o.y_series, "series on the y axis")->required();
+    }
+  }
+  if (const int rc = parse_command_line(app, argc, argv, "postproc"); rc >= 0)
+    return rc;
+  return run_guarded("postproc", o.quiet, [&](std::vector<std::string>& written) {
+    const std::string cl = "command line";
+    o.slice = parse_quantity(slice, Dim::Length, "m", cl + " --slice");
+    o.section_y = parse_quantity(section_y, Dim::Length, "m", cl + " --section-y");
+    o.section_half = parse_quantity(section_half, Dim::Length, "m", cl + " --half");
+    o.height_bin = parse_quantity(height_bin, Dim::Length, "m", cl + " --height-bin");
+    if (!zlo.empty())
+      o.z_lo = parse_quantity(zlo, Dim::Length, "m", cl + " --z-lo");
+    if (!zhi.empty())
+      o.z_hi = parse_quantity(zhi, Dim::Length, "m", cl + " --z-hi");
+    if (!grid_z.empty())
+      o.grid_z = parse_quantity(grid_z, Dim::Length, "m", cl + " --grid-z");
+    if (!d50.empty())
+      o.d50 = parse_quantity(d50, Dim::Length, "mm", cl + " --d50");
+    for (const auto& a : analyses())
+      if (app.got_subcommand(a.name)) {
+        const RunFile run(run_path);
+        a.run(run, o, written);
+      }
+    return 0;
+  });
+}

@@ -1,0 +1,26 @@
+#pragma once
+// Tables (CSV, units in every header) and line figures (PNG, gnuplot) for the analyses.
+#include <string>
+#include <vector>
+
+namespace interlock::postproc {
+
+struct Table {
+  std::vector<std::string> header; // "name [unit]"
+  std::vector<std::vector<double>> rows;
+  std::vector<std::string> comments;
+};
+
+void write_csv(const std::string& path, const Table& t); // atomic; throws on a header without unit
+
+struct Curve {
+  std::string title;
+  int x = 0, y = 1;       // columns of the table
+  std::string filter;     // optional: column index = value selection "c=v"
+  bool second_x = false;  // on the top axis (its own scale)
+};
+// Line plot of columns of `t` (one curve each), axes labelled with the headers.
+void write_lines(const std::string& png, const Table& t, const std::vector<Curve>& curves,
+                 const std::string& title, const std::string& style = "linespoints");
+
+} // namespace interlock::postproc

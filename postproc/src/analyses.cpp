@@ -1,0 +1,321 @@
+#include "interlock/postproc/analyses.hpp"
+
+#include "interlock/core/error.hpp"
+#include "interlock/postproc/fields.hpp"
+#include "interlock/postproc/grid_analyses.hpp"
+#include "interlock/postproc/output.hpp"
+#include "interlock/postproc/resistance.hpp"
+#include "interlock/postproc/roses.hpp"
+#include "interlock/postproc/shear_band.hpp"
+
+#include <cmath>
+#include <filesystem>
+#include <fmt/format.h>
+#include <iostream>
+
+namespace interlock::postproc {
+namespace {
+
+constexpr double kPi = 3.14159265358979323846;
+
+std::string out(const Options& o, const std::string& name) {
+  std::filesystem::create_directories(o.out_dir);
+  return (std::filesystem::path(o.out_dir) / name).string();
+}
+
+size_t pick_frame(const RunFile& r, const Options& o) {
+  if (r.frames() == 0)
+    fail(r.path(), "the run has no frames");
+  if (o.time >= 0)
+    return r.frame_at(o.time);
+  if (o.frame >= 0) {
+    if (static_cast<size_t>(o.frame) >= r.frames())
+      fail(r.path(), "--frame", std::to_string(o.frame),
+           "no such frame (the run has " + std::to_string(r.frames()) + ")");
+    return static_cast<size_t>(o.frame);
+  }
+  return r.frames() - 1;
+}
+
+Family family_of(const std::string& s) {
+  if (s == "MD")
+    return Family::MD;
+  if (s == "CMD")
+    return Family::CMD;
+  if (s == "diagA")
+    return Family::DiagA;
+  if (s == "diagB")
+    return Family::DiagB;
+  fail("command line", "--family", s, "not one of: MD, CMD, diagA, diagB");
+}
+
+void emit(std::vector<std::string>& w, const std::string& p) { w.push_back(p); }
+
+void run_rib_strain(const RunFile& r, const Options& o, std::vector<std::string>& w) {
+  const GridTags g = r.grid(o.grid);
+  const size_t k = pick_frame(r, o);
+  const auto rows = rib_strain(g, r.frame(0), r.frame(k), family_of(o.family));
+  Table t;
+  t.header = {"rib [-]", "x0 [m]", "u [-]", "strain [-]", "edge [-]"};
+  t.comments = {fmt::format("frame {} at t = {:g} s; local strain of along-rib bonds, {} ribs", k, r.frame_time(k), o.family)};
+  for (const auto& x : rows)
+    t.rows.push_back({static_cast<double>(x.rib), x.x0, x.u, x.strain, x.place == "edge" ? 1.0 : 0.0});
+  const auto csv = out(o, "rib_strain.csv");
+  write_csv(csv, t);
+  emit(w, csv);
+  const auto png = out(o, "rib_strain.png");
+  write_lines(png, t, {{"rib middles", 1, 3, "4=0"}, {"rib edges", 1, 3, "4=1"}},
+              fmt::format("local strain along {} ribs, t = {:g} s", o.family, r.frame_time(k)), "points");
+  emit(w, png);
+}
+
+void run_junction_strain(const RunFile& r, const Options& o, std::vector<std::string>& w) {
+  const GridTags g = r.grid(o.grid);
+  const size_t k = pick_frame(r, o);
+  const auto rows = junction_strain(g, r.frame(0), r.frame(k), family_of(o.family));
+  Table t;
+  t.header = {"line [-]", "x0 [m]", "strain [-]"};
+  t.comments = {fmt::format("frame {} at t = {:g} s; mean strain between junctions", k, r.frame_time(k))};
+  for (const auto& x : rows)
+    t.rows.push_back({static_cast<double>(x.line), x.x0, x.strain});
+  const auto csv = out(o, "junction_strain.csv");
+  write_csv(csv, t);
+  emit(w, csv);
+  const auto png = out(o, "junction_strain.png");
+  write_lines(png, t, {{"all lines", 1, 2, ""}}, "mean strain between consecutive junctions", "linespoints");
+  emit(w, png);
+}
+
+void run_rib_rotation(const RunFile& r, const Options& o, std::vector<std::string>& w) {
+  const GridTags g = r.grid(o.grid);
+  const size_t k = pick_frame(r, o);
+  const auto rows = rib_rotation(g, r.frame(0), r.frame(k));
+  Table t;
+  t.header = {"rib [-]", "family [-]", "x0 [m]", "y0 [m]", "in_plane_rotation [deg]",
+              "out_of_plane_rotation [deg]", "bending_deflection [m]"};
+  t.comments = {fmt::format("frame {} at t = {:g} s; family 1 MD, 2 CMD, 3 diagA, 4 diagB", k, r.frame_time(k))};
+  for (const auto& x : rows)
+    t.rows.push_back({static_cast<double>(x.rib), static_cast<double>(x.family), x.x0, x.y0,
+                      x.in_plane_deg, x.out_of_plane_deg, x.deflection});
+  const auto csv = out(o, "rib_rotation.csv");
+  write_csv(csv, t);
+  emit(w, csv);
+  const auto png = out(o, "rib_rotation.png");
+  write_lines(png, t, {{"transverse ribs: bending deflection", 2, 6, "1=2"}},
+              "bending deflection of transverse ribs against position", "points");
+  emit(w, png);
+}
+
+void run_roses(const RunFile& r, const Options& o, std::vector<std::string>& w) {
+  const size_t k = pick_frame(r, o);
+  const Frame f = r.frame(k);
+  if (f.cids.empty())
+    fail(r.path(), "frame", std::to_string(k), "the frame has no contacts");
+  const RoseFit fit = fit_roses(select_contacts(f, o.contacts, o.z_lo, o.z_hi), o.plane, o.bin_deg);
+  const auto csv = out(o, "roses.csv");
+  write_rose_table(csv, fit);
+  emit(w, csv);
+  const auto png = out(o, "roses.png");
+  write_rose_figure(png, fit, fmt::format("{} contacts, plane {}, t = {:g} s", o.contacts, o.plane, r.frame_time(k)));
+  emit(w, png);
+  if (!o.quiet)
+    std::cout << fmt::format("roses: {} contacts; a_c = {:.4f}, theta_c = {:.2f} deg; a_n = {:.4f}, "
+                             "theta_n = {:.2f} deg, f0 = {:.5g} N\n",
+                             fit.contacts, fit.ac, fit.theta_c * 180 / kPi, fit.an,
+                             fit.theta_n * 180 / kPi, fit.f0);
+}
+
+void run_shear_band(const RunFile& r, const Options& o, std::vector<std::string>& w) {
+  const size_t k = pick_frame(r, o);
+  const Frame f0 = r.frame(0), f = r.frame(k);
+  BandInput in;
+  double gz = 0, d = 0;
+  int ng = 0, nd = 0;
+  for (size_t i = 0; i < f.pos.size(); ++i) {
+    if (f.flags[i] & 2) {
+      gz += f0.pos[i][2];
+      ++ng;
+      continue;
+    }
+    if (f.flags[i] & 1)
+      continue; // fixed spheres
+    in.z.push_back(f0.pos[i][2]);
+    in.dx.push_back(f.pos[i][0] - f0.pos[i][0]);
+    d += 2 * f.radius[i];
+    ++nd;
+  }
+  double grid_z = o.grid_z;
+  if (std::isnan(grid_z)) {
+    if (ng == 0)
+      fail(r.path(), "no grid in the run: give --grid-z");
+    grid_z = gz / ng;
+  }
+  const double s = o.unit == "mm" ? 1e-3 : o.unit == "m" ? 1.0 : -1;
+  if (s < 0)
+    fail("command line", "--unit", o.unit, "not one of: mm, m");
+  const BandResult b = shear_band(in, grid_z, o.slice, o.threshold, s, o.unit);
+  const double d50 = o.d50 > 0 ? o.d50 : (nd ? d / nd : 1);
+  Table t;
+  t.header = {"z [" + o.unit + "]", "mean_dx [" + o.unit + "]"};
+  t.comments = {fmt::format("frame {} at t = {:g} s; threshold {:g} 1/{}; grid at {:.4g} {}", k, r.frame_time(k), o.threshold, o.unit, b.grid_z, o.unit),
+                fmt::format("band: lower {:.4g}, upper {:.4g}, thickness {:.4g} {} = {:.3f} D50 "
+                            "(upper part {:.4g} = {:.3f} D50, lower part {:.4g} = {:.3f} D50; D50 {:.4g} {})",
+                            b.lower, b.upper, b.thickness, o.unit, b.thickness * s / d50, b.upper_part,
+                            b.upper_part * s / d50, b.lower_part, b.lower_part * s / d50, d50 / s, o.unit)};
+  for (size_t i = 0; i < b.z_bin.size(); ++i)
+    t.rows.push_back({b.z_bin[i], b.profile[i]});
+  const auto csv = out(o, "shear_band.csv");
+  write_csv(csv, t);
+  emit(w, csv);
+  Table c;
+  c.header = {"z [" + o.unit + "]", "curvature [1/" + o.unit + "]"};
+  for (size_t i = 0; i < b.z_fine.size(); ++i)
+    c.rows.push_back({b.z_fine[i], b.curvature[i]});
+  const auto ccsv = out(o, "shear_band_curvature.csv");
+  write_csv(ccsv, c);
+  emit(w, ccsv);
+  Table both;
+  for (size_t i = 0; i < b.z_bin.size(); ++i)
+    both.rows.push_back({b.profile[i], b.z_bin[i], NAN, NAN});
+  for (size_t i = 0; i < b.z_fine.size(); ++i)
+    both.rows.push_back({NAN, NAN, b.curvature[i], b.z_fine[i]});
+  both.header = {"displacement [" + o.unit + "]", "z [" + o.unit + "]", "curvature [1/" + o.unit + "]", "z [" + o.unit + "]"};
+  const auto png = out(o, "shear_band.png");
+  write_lines(png, both, {{"mean displacement", 0, 1, "", false}, {"curvature (top axis)", 2, 3, "", true}},
+              fmt::format("shear band {:.3g} {} ({:.2f} D50): edges {:.3g} / {:.3g} {}", b.thickness,
+                          o.unit, b.thickness * s / d50, b.lower, b.upper, o.unit), "lines");
+  emit(w, png);
+  if (!o.quiet)
+    std::cout << "shear-band: " << t.comments[1] << "\n";
+}
+
+void run_resistance(const RunFile& r, const Options& o, std::vector<std::string>& w) {
+  const GridTags g = r.grid(o.grid);
+  const Series s = r.series();
+  if (o.total_series.empty())
+    fail("command line", "--total-series", "", "name the series of the total shear force");
+  const auto time = s.column("time", r.path());
+  const auto clamp = s.column(o.clamp_series.empty() ? "grid." + g.name + ".clamp_fx" : o.clamp_series, r.path());
+  const auto total = s.column(o.total_series, r.path());
+  Table t;
+  t.header = {"time [s]", "PR_g [N]", "FR_gs [N]", "FR_s [N]", "total [N]", "PR_g_share [-]",
+              "FR_gs_share [-]", "FR_s_share [-]"};
+  t.comments = {fmt::format("shear along +x; forces on the grid; alpha_c = {:g} deg; transverse ribs = CMD", o.alpha_c_deg)};
+  std::vector<char> rib;
+  for (size_t k = 0; k < r.frames(); ++k) {
+    const Frame f = r.frame(k);
+    if (rib.empty()) {
+      rib.assign(f.pos.size(), 0);
+      for (size_t i = 0; i < g.tags.size(); ++i)
+        rib[g.first_id + i] = g.tags[i].kind == ElementKind::Rib && g.tags[i].family == Family::CMD;
+    }
+    size_t row = 0;
+    double best = 1e300;
+    for (size_t q = 0; q < time.size(); ++q)
+      if (std::abs(time[q] - f.time) < best) {
+        best = std::abs(time[q] - f.time);
+        row = q;
+      }
+    const Resistance x = resistance(f, rib, o.alpha_c_deg * kPi / 180, clamp.empty() ? 0 : clamp[row],
+                                    total.empty() ? 0 : total[row]);
+    const double tot = x.total != 0 ? x.total : 1;
+    t.rows.push_back({f.time, x.pr_g, x.fr_gs, x.fr_s, x.total, x.pr_g / tot, x.fr_gs / tot, x.fr_s / tot});
+  }
+  const auto csv = out(o, "resistance.csv");
+  write_csv(csv, t);
+  emit(w, csv);
+  const auto png = out(o, "resistance.png");
+  write_lines(png, t, {{"PR_g", 0, 1, ""}, {"FR_gs", 0, 2, ""}, {"FR_s", 0, 3, ""}, {"total", 0, 4, ""}},
+              "resistance components", "linespoints");
+  emit(w, png);
+}
+
+void run_fields(const RunFile& r, const Options& o, std::vector<std::string>& w) {
+  const size_t k = pick_frame(r, o);
+  if (o.field == "section") {
+    const auto rows = section_displacement(r.frame(0), r.frame(k), o.section_y, o.section_half);
+    Table t;
+    t.header = {"id [-]", "x [m]", "z [m]", "dx [m]", "dz [m]", "rotation_y [rad]"};
+    for (const auto& x : rows)
+      t.rows.push_back({static_cast<double>(x.id), x.x, x.z, x.dx, x.dz, x.rot_y});
+    const auto csv = out(o, "section_displacement.csv");
+    write_csv(csv, t);
+    emit(w, csv);
+    const auto png = out(o, "section_displacement.png");
+    write_lines(png, t, {{"particles", 1, 2, ""}}, fmt::format("particles in the section y = {:g} m", o.section_y), "points");
+    emit(w, png);
+  } else if (o.field == "wall") {
+    const auto bins = wall_force_profile(r.frame(k), o.wall, o.height_bin);
+    Table t;
+    t.header = {"z [m]", "normal_force [N]", "contacts [-]"};
+    for (const auto& b : bins)
+      t.rows.push_back({b.z, b.force, static_cast<double>(b.contacts)});
+    const auto csv = out(o, "wall_force_profile.csv");
+    write_csv(csv, t);
+    emit(w, csv);
+    const auto png = out(o, "wall_force_profile.png");
+    write_lines(png, t, {{"contact force", 1, 0, ""}}, fmt::format("contact force on wall {} against height", o.wall));
+    emit(w, png);
+  } else if (o.field == "plate") {
+    Table t;
+    t.header = {"time [s]", "settlement [m]", "tilt [deg]"};
+    const Frame f0 = r.frame(0);
+    for (size_t q = 0; q < r.frames(); ++q) {
+      const auto m = plate_motion(f0, r.frame(q), o.plate_body);
+      t.rows.push_back({r.frame_time(q), m.settlement, m.tilt_deg});
+    }
+    const auto csv = out(o, "plate_motion.csv");
+    write_csv(csv, t);
+    emit(w, csv);
+    const auto png = out(o, "plate_motion.png");
+    write_lines(png, t, {{"settlement", 0, 1, ""}}, "plate settlement");
+    emit(w, png);
+  } else {
+    fail("command line", "--field", o.field, "not one of: section, wall, plate");
+  }
+}
+
+void run_curves(const RunFile& r, const Options& o, std::vector<std::string>& w) {
+  if (o.x_series.empty() || o.y_series.empty())
+    fail("command line", "--x/--y", "", "name two series (see the run's /series names)");
+  const Series s = r.series();
+  const auto x = s.column(o.x_series, r.path()), y = s.column(o.y_series, r.path());
+  if (x.empty())
+    fail(r.path(), "the run's series are empty");
+  Table t;
+  auto with_unit = [](const std::string& n) { return n.find(" [") == std::string::npos ? n + " [-]" : n; };
+  std::string xn = o.x_series, yn = o.y_series;
+  for (const auto& n : s.names) {
+    if (n.rfind(o.x_series, 0) == 0)
+      xn = n;
+    if (n.rfind(o.y_series, 0) == 0)
+      yn = n;
+  }
+  t.header = {with_unit(xn), with_unit(yn)};
+  for (size_t k = 0; k < x.size(); ++k)
+    t.rows.push_back({x[k], y[k]});
+  const auto csv = out(o, "curve.csv");
+  write_csv(csv, t);
+  emit(w, csv);
+  const auto png = out(o, "curve.png");
+  write_lines(png, t, {{yn, 0, 1, ""}}, yn + " against " + xn, "lines");
+  emit(w, png);
+}
+
+} // namespace
+
+const std::vector<Analysis>& analyses() {
+  static const std::vector<Analysis> a = {
+      {"rib-strain", "local bond strain along ribs, middles and edges (seed 000 Fig. 6)", run_rib_strain},
+      {"junction-strain", "mean strain between consecutive junctions (seed 000 Fig. 7)", run_junction_strain},
+      {"rib-rotation", "rib rotations and transverse-rib bending deflection (seed 000 Fig. 7, seed 001 Fig. 11)", run_rib_rotation},
+      {"roses", "contact-normal and normal-force roses with 2nd-order Fourier fits, fabric tensor", run_roses},
+      {"shear-band", "displacement profile, spline curvature, band edges and thickness (seeds 000, 001)", run_shear_band},
+      {"resistance", "PR_g, FR_gs, FR_s and their shares over the test (seed 001 eqs 18-19)", run_resistance},
+      {"fields", "section displacements, wall force against height, plate settlement and tilt (seed 002)", run_fields},
+      {"curves", "any logged series against any other", run_curves},
+  };
+  return a;
+}
+
+} // namespace interlock::postproc

@@ -1,0 +1,26 @@
+#pragma once
+// Checkpoints: the complete engine state (spheres, neighbour list with histories, walls,
+// bonds, clumps, time) in a versioned binary file, written atomically; a resumed run continues
+// bit for bit as the uninterrupted one would at the same thread count.
+#include "interlock/solver/engine.hpp"
+
+#include <iosfwd>
+#include <string>
+#include <vector>
+
+namespace interlock::solver {
+
+struct RunProgress {
+  long step = 0;           // steps done
+  long frames = 0;         // frames written
+  std::vector<std::string> series_names;
+  std::vector<double> series; // rows x names, flattened
+  double next_frame = 0, next_series = 0, next_checkpoint = 0;
+};
+
+void save_checkpoint(const std::string& path, const Engine& e, const RunProgress& r,
+                     const std::string& scene_text);
+// Throws Error if the file is not a checkpoint of this scene.
+void load_checkpoint(const std::string& path, Engine& e, RunProgress& r, const std::string& scene_text);
+
+} // namespace interlock::solver

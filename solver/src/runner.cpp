@@ -1,0 +1,279 @@
+#include "interlock/solver/runner.hpp"
+
+#include "interlock/core/atomic_file.hpp"
+#include "interlock/core/error.hpp"
+#include "interlock/core/h5.hpp"
+#include "interlock/core/run_io.hpp"
+#include "interlock/core/specimen_io.hpp"
+#include "interlock/core/version.hpp"
+#include "interlock/core/vtk_writer.hpp"
+#include "interlock/solver/checkpoint.hpp"
+#include "interlock/solver/setup.hpp"
+
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+#include <filesystem>
+#include <fmt/format.h>
+#include <fstream>
+#include <iostream>
+
+namespace interlock::solver {
+namespace {
+
+namespace fs = std::filesystem;
+
+std::vector<std::string> series_names(const Setup& st) {
+  std::vector<std::string> n = {"time [s]", "kinetic_energy [J]", "unbalanced_force_ratio [-]",
+                                "contacts [-]", "bonds_broken [-]"};
+  for (const auto& w : st.engine.walls)
+    for (const char* q : {"fx [N]", "fy [N]", "fz [N]", "x [m]", "y [m]", "z [m]", "normal_stress [Pa]"})
+      n.push_back("wall." + w.name + "." + q);
+  for (const auto& g : st.grids)
+    for (const char* q : {"clamp_fx [N]", "clamp_fy [N]", "clamp_fz [N]", "clamp_dx [m]"})
+      n.push_back("grid." + g.name + "." + q);
+  return n;
+}
+
+std::vector<double> series_row(const Setup& st, const std::vector<V4>& clamp0) {
+  const Engine& e = st.engine;
+  std::vector<double> r = {e.time, e.kinetic_energy()};
+  // Unbalanced force ratio: mean |net force| over mean |contact force| of the free spheres.
+  double net = 0, con = 0;
+  size_t n = 0;
+  for (size_t i = 0; i < e.p.size(); ++i) {
+    if (e.p.vel[i].w == 0)
+      continue;
+    const double m = 1.0 / e.p.vel[i].w;
+    const V4 f = e.p.force[i] + e.p.fext[i] + m * e.gravity;
+    net += norm(f);
+    con += norm(e.p.force[i]);
+    ++n;
+  }
+  r.push_back(con > 0 ? net / con : 0);
+  r.push_back(static_cast<double>(e.sphere_contacts()));
+  r.push_back(e.bonds_broken);
+  for (const auto& w : e.walls) {
+    const double area = w.servo ? w.servo_area : (w.finite() ? 4 * w.half_u * w.half_v : 0);
+    r.insert(r.end(), {w.force.x, w.force.y, w.force.z, w.point.x, w.point.y, w.point.z,
+                       area > 0 ? -dot(w.force, w.normal) / area : 0.0});
+  }
+  for (size_t g = 0; g < st.grids.size(); ++g) {
+    V4 f{};
+    double dx = 0;
+    int nc = 0;
+    const auto& gr = st.grids[g];
+    for (size_t k = 0; k < gr.spec.spheres.size(); ++k)
+      if (gr.spec.spheres.tag[k].clamp) {
+        const int i = e.p.index_of[gr.first_id + static_cast<int>(k)];
+        sub(f, e.p.force[i]); // the clamp holds the spheres: its force is minus theirs
+        dx += e.p.pos[i].x - clamp0[g].x;
+        ++nc;
+      }
+    r.insert(r.end(), {f.x, f.y, f.z, nc ? dx / nc - 0 : 0.0});
+  }
+  return r;
+}
+
+void write_series(H5File& f, const RunProgress& rp) {
+  f.remove("/series");
+  f.group("/series");
+  std::string names;
+  for (const auto& s : rp.series_names)
+    names += (names.empty() ? "" : "\n") + s;
+  f.attr("/series", "names", names);
+  f.write("/series/values", rp.series, rp.series_names.size());
+}
+
+void write_frame(H5File& f, const Engine& e, long index) {
+  RunFrame fr;
+  fr.time = e.time;
+  fr.step = static_cast<double>(e.steps);
+  auto v = [](const V4& q) { return Vec3{q.x, q.y, q.z}; };
+  for (size_t k = 0; k < e.p.size(); ++k) { // spheres in stable-id order
+    const int i = e.p.index_of[k];
+    fr.pos.push_back(v(e.p.pos[i]));
+    fr.vel.push_back(v(e.p.vel[i]));
+    fr.omega.push_back(v(e.p.omega[i]));
+    fr.rot.push_back(v(e.p.rot[i]));
+    fr.radius.push_back(e.p.pos[i].w);
+    fr.material.push_back(e.p.material[i]);
+    fr.body.push_back(e.p.body[i]);
+    fr.flags.push_back(static_cast<std::int8_t>(e.p.flags[i]));
+  }
+  const ContactSnapshot c = contact_snapshot(e.p, e.nl, e.walls, e.table);
+  for (size_t k = 0; k < c.kind.size(); ++k) {
+    fr.cids.push_back({c.ids[2 * k], c.ids[2 * k + 1]});
+    fr.ckind.push_back(c.kind[k]);
+    fr.cpoint.push_back({c.point[3 * k], c.point[3 * k + 1], c.point[3 * k + 2]});
+    fr.cnormal.push_back({c.normal[3 * k], c.normal[3 * k + 1], c.normal[3 * k + 2]});
+    fr.cfn.push_back(c.fn[k]);
+    fr.cfs.push_back({c.fs[3 * k], c.fs[3 * k + 1], c.fs[3 * k + 2]});
+  }
+  for (const auto& b : e.bonds) {
+    fr.bids.push_back({b.a, b.b});
+    fr.bclass.push_back(b.cls);
+    fr.bbroken.push_back(b.broken ? 1 : 0);
+    fr.bstrain.push_back(b.strain());
+    fr.bfn.push_back(b.fn);
+    fr.bfs.push_back(v(b.fs));
+    fr.bmt.push_back(b.mt);
+    fr.bmb.push_back(v(b.mb));
+  }
+  for (const auto& w : e.walls) {
+    fr.wpoint.push_back(v(w.point));
+    fr.wforce.push_back(v(w.force));
+  }
+  write_run_frame(f, index, fr);
+}
+
+void write_vtk_frame(const std::string& dir, const Engine& e, long index) {
+  PolyData d;
+  PointField radius{"radius", {}, 1}, id{"id", {}, 1}, vel{"velocity", {}, 3}, mat{"material", {}, 1};
+  for (size_t k = 0; k < e.p.size(); ++k) {
+    const int i = e.p.index_of[k];
+    d.points.push_back({e.p.pos[i].x, e.p.pos[i].y, e.p.pos[i].z});
+    radius.values.push_back(e.p.pos[i].w);
+    id.values.push_back(static_cast<double>(k));
+    vel.values.insert(vel.values.end(), {e.p.vel[i].x, e.p.vel[i].y, e.p.vel[i].z});
+    mat.values.push_back(e.p.material[i]);
+  }
+  d.point_fields = {radius, id, vel, mat};
+  PointField strain{"bond_strain", {}, 1}, force{"bond_fn", {}, 1};
+  for (const auto& b : e.bonds) {
+    if (b.broken)
+      continue;
+    d.lines.push_back({b.a, b.b});
+    strain.values.push_back(b.strain());
+    force.values.push_back(b.fn);
+  }
+  d.line_fields = {strain, force};
+  write_vtp((fs::path(dir) / fmt::format("frame_{:06d}.vtp", index)).string(), d);
+}
+
+void write_pvd(const std::string& dir, const std::vector<double>& times) {
+  std::ofstream f(fs::path(dir) / "run.pvd");
+  f << "<?xml version=\"1.0\"?>\n<VTKFile type=\"Collection\" version=\"0.1\">\n<Collection>\n";
+  for (size_t k = 0; k < times.size(); ++k)
+    f << fmt::format("<DataSet timestep=\"{:.9g}\" file=\"frame_{:06d}.vtp\"/>\n", times[k], k);
+  f << "</Collection>\n</VTKFile>\n";
+}
+
+void write_static(H5File& f, const Setup& st, const Scene& sc, const std::string& cmd) {
+  write_provenance(f, "interlock.run", Provenance{"solver", version(), cmd, sc.text});
+  std::string mats;
+  for (const auto& m : st.materials)
+    mats += (mats.empty() ? "" : "\n") + m;
+  f.group("/materials");
+  f.attr("/materials", "names", mats);
+  f.attr("/", "dt", st.engine.dt);
+  for (const auto& g : st.grids) {
+    // The specimen's tags travel with the run: sphere k of the grid is run id first_id + k.
+    write_grid_tags(f, g.name, g.first_id, g.spec.spheres.tag, g.spec.junctions, g.spec.ribs);
+    f.attr("/grids/" + g.name, "source", g.file);
+    f.attr("/grids/" + g.name, "source_command_line", g.spec.provenance.command_line);
+  }
+}
+
+} // namespace
+
+int run_scene(const Scene& sc, const RunOptions& o) {
+  check_writable(o.output, "--output");
+  const std::string partial = o.output + ".partial", ckpt = o.output + ".checkpoint";
+  Setup st = build_setup(sc);
+  Engine& e = st.engine;
+  if (o.threads > 0)
+    e.threads = o.threads;
+  RunProgress rp;
+  rp.series_names = series_names(st);
+  std::vector<V4> clamp0;
+  for (const auto& g : st.grids) {
+    V4 c{};
+    int n = 0;
+    for (size_t k = 0; k < g.spec.spheres.size(); ++k)
+      if (g.spec.spheres.tag[k].clamp) {
+        c = c + e.p.pos[e.p.index_of[g.first_id + static_cast<int>(k)]];
+        ++n;
+      }
+    clamp0.push_back(n ? (1.0 / n) * c : c);
+  }
+  if (o.resume) {
+    if (!fs::exists(partial))
+      fail(partial, "nothing to resume: no partial run file");
+    load_checkpoint(ckpt, e, rp, sc.text);
+    if (o.threads > 0)
+      e.threads = o.threads;
+  } else {
+    std::remove(ckpt.c_str());
+    H5File f = H5File::create(partial);
+    write_static(f, st, sc, o.command_line);
+  }
+  const long total = static_cast<long>(std::ceil(st.duration / e.dt - 1e-9));
+  const long series_every = st.series_dt > 0 ? std::max(1L, std::lround(st.series_dt / e.dt)) : 100;
+  const long frame_every = st.frame_dt > 0 ? std::max(1L, std::lround(st.frame_dt / e.dt)) : total;
+  const long ckpt_every = st.checkpoint_dt > 0 ? std::max(1L, std::lround(st.checkpoint_dt / e.dt)) : 0;
+  std::vector<double> frame_times;
+  if (!o.vtk_dir.empty())
+    fs::create_directories(o.vtk_dir);
+  {
+    H5File f = H5File::open_rw(partial);
+    // A resumed run rewrites whatever was written after its checkpoint.
+    for (long k = rp.frames;; ++k) {
+      const std::string g = frame_group(k);
+      if (!f.exists(g))
+        break;
+      f.remove(g);
+    }
+    if (rp.step == 0 && rp.frames == 0) {
+      write_frame(f, e, rp.frames++);
+      if (!o.vtk_dir.empty())
+        write_vtk_frame(o.vtk_dir, e, 0);
+    }
+    const auto t0 = std::chrono::steady_clock::now();
+    auto last = t0;
+    const long first_step = rp.step;
+    while (rp.step < total) {
+      e.step();
+      ++rp.step;
+      if (rp.step % series_every == 0 || rp.step == total) {
+        const auto row = series_row(st, clamp0);
+        rp.series.insert(rp.series.end(), row.begin(), row.end());
+      }
+      if (rp.step % frame_every == 0 || rp.step == total) {
+        write_frame(f, e, rp.frames);
+        if (!o.vtk_dir.empty())
+          write_vtk_frame(o.vtk_dir, e, rp.frames);
+        ++rp.frames;
+      }
+      if (ckpt_every > 0 && rp.step % ckpt_every == 0 && rp.step < total) {
+        write_series(f, rp);
+        save_checkpoint(ckpt, e, rp, sc.text);
+      }
+      const auto now = std::chrono::steady_clock::now();
+      if (!o.quiet && std::chrono::duration<double>(now - last).count() > 2.0) {
+        last = now;
+        const double el = std::chrono::duration<double>(now - t0).count();
+        const double rate = (rp.step - first_step) / el;
+        std::cerr << fmt::format("solver: step {}/{} ({:.0f} %), t = {:.4g} s, {:.0f} steps/s, ETA {:.0f} s\n",
+                                 rp.step, total, 100.0 * rp.step / total, e.time, rate,
+                                 (total - rp.step) / rate);
+      }
+      if (o.stop_after_steps >= 0 && rp.step - first_step >= o.stop_after_steps)
+        return 3; // as if killed: the partial file and the checkpoint stay
+    }
+    write_series(f, rp);
+  }
+  if (!o.vtk_dir.empty()) {
+    for (long k = 0; k < rp.frames; ++k)
+      frame_times.push_back(k == 0 ? 0.0 : std::min(st.duration, k * frame_every * e.dt));
+    write_pvd(o.vtk_dir, frame_times);
+  }
+  fs::rename(partial, o.output);
+  std::remove(ckpt.c_str());
+  if (!o.quiet)
+    std::cerr << fmt::format("solver: {} steps of {:.3g} s, {} frames, wrote {}\n", rp.step, e.dt,
+                             rp.frames, o.output);
+  return 0;
+}
+
+} // namespace interlock::solver

@@ -1,0 +1,185 @@
+#include "interlock/solver/scene.hpp"
+
+#include "interlock/core/error.hpp"
+
+#include <fstream>
+#include <limits>
+#include <sstream>
+#include <toml++/toml.h>
+
+namespace interlock::solver {
+namespace {
+
+constexpr double kInf = std::numeric_limits<double>::infinity();
+
+void declare_material(ParamSet& p) {
+  p.real("density", "2650", Dim::Density, "kg/m3", 0, kInf, true, "solid density");
+}
+
+void declare_contact(ParamSet& p) {
+  p.text("between", "", "the two material names, \"agg grid\"; the section [contact.default] "
+                        "applies to pairs no other section names");
+  p.choice("form", "deformability", {"deformability", "direct"},
+           "deformability: kn = pi Rmin^2 E*/L, ks = kn/kappa (PFC, seeds 000/001); direct: kn, ks "
+           "(seeds 002/003)");
+  p.real("emod", "2e3", Dim::Stress, "MPa", 0, kInf, false, "contact effective modulus E* (form = deformability)");
+  p.real("kappa", "1", Dim::None, "", 0, kInf, true, "kn/ks (form = deformability)");
+  p.real("kn", "1e5", Dim::Stiffness, "N/m", 0, kInf, false, "normal stiffness (form = direct)");
+  p.real("ks", "1e5", Dim::Stiffness, "N/m", 0, kInf, false, "shear stiffness (form = direct)");
+  p.real("mu", "0.5", Dim::None, "", 0, 10, false, "friction coefficient");
+  p.real("gamma_n", "0", Dim::None, "", 0, kInf, false,
+         "normal viscous damping per unit effective mass, 1/s (0: none)");
+}
+
+void declare_wall(ParamSet& p) {
+  p.vec3("point", "0 0 0", Dim::Length, "m", "a point of the plane; the rectangle's centre");
+  p.vec3("normal", "0 0 1", Dim::None, "", "unit normal towards the spheres");
+  p.vec3("u", "1 0 0", Dim::None, "", "first in-plane axis of a rectangle (normal to `normal`)");
+  p.real("half_u", "0", Dim::Length, "m", 0, kInf, false, "rectangle half-extent along u (0: infinite plane)");
+  p.real("half_v", "0", Dim::Length, "m", 0, kInf, false, "rectangle half-extent along normal x u (0: infinite)");
+  p.vec3("velocity", "0 0 0", Dim::Length, "m", "velocity, m/s (velocity control)");
+  p.text("material", "wall", "material name");
+  p.real("servo_stress", "0", Dim::Stress, "kPa", 0, kInf, false,
+         "target normal stress; > 0 switches the wall to stress control along its normal");
+  p.real("servo_area", "0", Dim::None, "", 0, kInf, false, "area for the servo stress, m2 (0: the rectangle's)");
+  p.real("servo_gain", "1e-6", Dim::None, "", 0, kInf, false, "servo gain, m/s per Pa");
+  p.real("servo_max_speed", "0.1", Dim::None, "", 0, kInf, false, "servo speed limit, m/s");
+}
+
+void declare_grid(ParamSet& p) {
+  p.text("file", "", "specimen file from gridgen (grid.h5)");
+  p.vec3("offset", "0 0 0", Dim::Length, "m", "added to the grid's coordinates");
+  p.text("material", "grid", "contact material of the grid spheres");
+  p.vec3("clamp_velocity", "0 0 0", Dim::Length, "m", "velocity of the clamp spheres, m/s");
+}
+
+void declare_clumps(ParamSet& p) {
+  p.text("file", "", "clump library from clumpgen (clumps.h5)");
+  p.text("material", "agg", "contact material (its density gives the mass)");
+  p.integer("count", 0, 0, 10000000, "how many clumps to place");
+  p.vec3("region_lo", "0 0 0", Dim::Length, "m", "placement box, low corner");
+  p.vec3("region_hi", "0.1 0.1 0.1", Dim::Length, "m", "placement box, high corner");
+  p.integer("seed", 1, 0, 2147483647, "placement seed (positions, orientations, templates)");
+}
+
+void declare_spheres(ParamSet& p) {
+  p.text("file", "", "text file of 'x y z r' lines in m ('#' comments); empty: random placement");
+  p.text("material", "agg", "contact material (its density gives the mass)");
+  p.integer("count", 0, 0, 100000000, "random placement: how many");
+  p.real("radius", "5", Dim::Length, "mm", 0, kInf, false, "random placement: radius");
+  p.vec3("region_lo", "0 0 0", Dim::Length, "m", "random placement box, low corner");
+  p.vec3("region_hi", "0.1 0.1 0.1", Dim::Length, "m", "random placement box, high corner");
+  p.integer("seed", 1, 0, 2147483647, "random placement seed");
+}
+
+std::string subtable_text(const toml::table& t) {
+  std::ostringstream ss;
+  ss << t;
+  return ss.str();
+}
+
+} // namespace
+
+void declare_run(ParamSet& p) {
+  p.real("duration", "0.1", Dim::Time, "s", 0, kInf, true, "simulated time");
+  p.real("dt", "0", Dim::Time, "s", 0, kInf, false, "time step (0: critical estimate x dt_safety)");
+  p.real("dt_safety", "0.5", Dim::None, "", 0, 1, true, "safety factor on the critical time step");
+  p.vec3("gravity", "0 0 -9.81", Dim::Length, "m", "gravity, m/s2");
+  p.real("local_damping", "0", Dim::None, "", 0, 1, false, "PFC local damping alpha (seeds: 0.7)");
+  p.real("skin", "1", Dim::Length, "mm", 0, kInf, true, "Verlet skin");
+  p.integer("threads", 1, 1, 256, "OpenMP threads (results are reproducible per thread count)");
+  p.real("frame_interval", "0", Dim::Time, "s", 0, kInf, false, "frames in run.h5 every (0: first and last only)");
+  p.real("series_interval", "0", Dim::Time, "s", 0, kInf, false, "time-series rows every (0: every 100 steps)");
+  p.real("checkpoint_interval", "0", Dim::Time, "s", 0, kInf, false, "checkpoints every (0: none)");
+}
+
+const std::vector<SectionKind>& section_kinds() {
+  static const std::vector<SectionKind> k = {
+      {"material", declare_material, "a solid material: [material.NAME]"},
+      {"contact", declare_contact, "linear contact law for a pair of materials: [contact.NAME]"},
+      {"wall", declare_wall, "a plane or rectangle, velocity or servo controlled: [wall.NAME]"},
+      {"grid", declare_grid, "a bonded-sphere specimen from gridgen: [grid.NAME]"},
+      {"clumps", declare_clumps, "clumps from a clumpgen library placed in a box: [clumps.NAME]"},
+      {"spheres", declare_spheres, "free spheres from a file or placed in a box: [spheres.NAME]"},
+  };
+  return k;
+}
+
+std::vector<const SceneSection*> Scene::of(const std::string& kind) const {
+  std::vector<const SceneSection*> out;
+  for (const auto& s : sections)
+    if (s.kind == kind)
+      out.push_back(&s);
+  return out;
+}
+
+Scene parse_scene(const std::string& text, const std::string& source) {
+  Scene sc;
+  sc.path = source;
+  sc.text = text;
+  declare_run(sc.run);
+  toml::table t;
+  try {
+    t = toml::parse(text, source);
+  } catch (const toml::parse_error& e) {
+    fail(source, "TOML error at line " + std::to_string(e.source().begin.line) + ": " +
+                     std::string(e.description()));
+  }
+  for (const auto& [k, node] : t) {
+    const std::string key(k.str());
+    const auto* tbl = node.as_table();
+    if (!tbl)
+      fail(source, key, "", "top-level keys belong in a section such as [run]");
+    if (key == "run") {
+      sc.run.set_toml_text(subtable_text(*tbl), source + " [run]");
+      continue;
+    }
+    const SectionKind* kind = nullptr;
+    for (const auto& row : section_kinds())
+      if (key == row.kind)
+        kind = &row;
+    if (!kind) {
+      std::string list = "run";
+      for (const auto& row : section_kinds())
+        list += std::string(", ") + row.kind;
+      fail(source, "section", key, "unknown section (known: " + list + ")");
+    }
+    for (const auto& [name, sub] : *tbl) {
+      const auto* st = sub.as_table();
+      if (!st)
+        fail(source, key + "." + std::string(name.str()), "",
+             "expected a named section, e.g. [" + key + ".NAME]");
+      SceneSection s;
+      s.kind = key;
+      s.name = std::string(name.str());
+      kind->declare(s.params);
+      s.params.set_toml_text(subtable_text(*st), source + " [" + key + "." + s.name + "]");
+      sc.sections.push_back(std::move(s));
+    }
+  }
+  return sc;
+}
+
+Scene read_scene(const std::string& path) {
+  std::ifstream in(path);
+  if (!in)
+    fail(path, "cannot open scene file");
+  std::stringstream ss;
+  ss << in.rdbuf();
+  return parse_scene(ss.str(), path);
+}
+
+std::string scene_reference_markdown() {
+  std::string out = "## [run]\n\n";
+  ParamSet r;
+  declare_run(r);
+  out += r.markdown();
+  for (const auto& k : section_kinds()) {
+    ParamSet p;
+    k.declare(p);
+    out += std::string("\n## [") + k.kind + ".NAME] — " + k.doc + "\n\n" + p.markdown();
+  }
+  return out;
+}
+
+} // namespace interlock::solver

@@ -1,0 +1,188 @@
+// The solver from its command line: scene validation (one line, non-zero exit, no run.h5), the
+// servo holding a target stress on a packing, a killed run resumed bit for bit, determinism.
+#include "../unit/cli_helpers.hpp"
+#include "interlock/core/h5.hpp"
+
+#include <catch2/catch.hpp>
+#include <cmath>
+
+namespace fs = std::filesystem;
+using Catch::Matchers::Contains;
+
+namespace {
+
+Run solver(const std::string& args) { return run_tool(SOLVER_EXE, args); }
+
+const char* kBox = R"(
+[run]
+duration = "DURATION"
+local_damping = 0.7
+frame_interval = "0.05 s"
+series_interval = "1 ms"
+checkpoint_interval = "0.05 s"
+threads = THREADS
+
+[material.agg]
+density = 2650
+
+[material.wall]
+density = 7800
+
+[contact.default]
+emod = "20 MPa"
+kappa = 1.5
+mu = 0.5
+
+[spheres.bed]
+count = 200
+radius = "2.5 mm"
+region_lo = [0, 0, 0]
+region_hi = [0.05, 0.05, 0.1]
+seed = 7
+
+[wall.floor]
+material = "wall"
+[wall.x0]
+normal = [1, 0, 0]
+material = "wall"
+[wall.x1]
+point = [0.05, 0, 0]
+normal = [-1, 0, 0]
+material = "wall"
+[wall.y0]
+normal = [0, 1, 0]
+material = "wall"
+[wall.y1]
+point = [0, 0.05, 0]
+normal = [0, -1, 0]
+material = "wall"
+[wall.top]
+point = [0.025, 0.025, 0.1]
+normal = [0, 0, -1]
+half_u = "25 mm"
+half_v = "25 mm"
+material = "wall"
+servo_stress = "10 kPa"
+servo_gain = 2e-5
+servo_max_speed = 0.2
+)";
+
+std::string scene(const std::string& name, const std::string& duration, int threads,
+                  const std::string& extra = "") {
+  std::string s = kBox;
+  s.replace(s.find("DURATION"), 8, duration);
+  s.replace(s.find("THREADS"), 7, std::to_string(threads));
+  const auto p = cli_dir() / name;
+  std::ofstream(p) << s << extra;
+  return p.string();
+}
+
+std::vector<double> last_positions(const std::string& run) {
+  const auto f = interlock::H5File::open(run);
+  std::string last;
+  for (int k = 0; k < 1000; ++k) {
+    const std::string g = "/frames/" + std::string(6 - std::to_string(k).size(), '0') + std::to_string(k);
+    if (!f.exists(g))
+      break;
+    last = g;
+  }
+  return f.read_f64(last + "/spheres/position");
+}
+
+std::vector<double> column(const std::string& run, const std::string& name) {
+  const auto f = interlock::H5File::open(run);
+  size_t cols = 0;
+  const auto v = f.read_f64("/series/values", &cols);
+  std::istringstream names(f.attr_text("/series", "names"));
+  std::string line;
+  size_t c = 0;
+  while (std::getline(names, line) && line != name)
+    ++c;
+  REQUIRE(c < cols);
+  std::vector<double> out;
+  for (size_t r = 0; r < v.size() / cols; ++r)
+    out.push_back(v[r * cols + c]);
+  return out;
+}
+
+} // namespace
+
+TEST_CASE("the servo holds the target stress on a settled packing", "[verification][solver]") {
+  const auto sc = scene("servo.toml", "0.5 s", 1);
+  const auto out = (cli_dir() / "servo.h5").string();
+  const Run r = solver(sc + " -q -o " + out);
+  INFO(r.err);
+  REQUIRE(r.code == 0);
+  const auto stress = column(out, "wall.top.normal_stress [Pa]");
+  const auto floor_fz = column(out, "wall.floor.fz [N]");
+  // Mean over the last 50 ms within 3 % of 10 kPa; the floor carries the plate's push plus the
+  // spheres' weight minus side-wall friction: of the same order and downward.
+  double mean = 0;
+  for (size_t k = stress.size() - 50; k < stress.size(); ++k)
+    mean += stress[k] / 50;
+  CHECK(mean == Approx(1e4).epsilon(0.03));
+  CHECK(floor_fz.back() < 0);
+  CHECK(std::abs(floor_fz.back()) == Approx(1e4 * 0.05 * 0.05).epsilon(0.3));
+  for (double x : last_positions(out))
+    CHECK(std::isfinite(x));
+}
+
+TEST_CASE("a killed run resumes from its checkpoint and ends bit-identical", "[verification][solver]") {
+  for (int threads : {1, 2}) {
+    INFO("threads " << threads);
+    const auto sc = scene("resume" + std::to_string(threads) + ".toml", "0.15 s", threads);
+    const auto full = (cli_dir() / ("full" + std::to_string(threads) + ".h5")).string();
+    const auto cut = (cli_dir() / ("cut" + std::to_string(threads) + ".h5")).string();
+    REQUIRE(solver(sc + " -q -o " + full).code == 0);
+    const Run k = solver(sc + " -q -o " + cut + " --stop-after 5000");
+    CHECK(k.code == 3);
+    CHECK_FALSE(fs::exists(cut)); // no final file from a killed run
+    CHECK(fs::exists(cut + ".checkpoint"));
+    const Run r = solver(sc + " -q -o " + cut + " --resume");
+    INFO(r.err);
+    REQUIRE(r.code == 0);
+    CHECK(last_positions(cut) == last_positions(full));
+    CHECK(column(cut, "kinetic_energy [J]") == column(full, "kinetic_energy [J]"));
+    CHECK_FALSE(fs::exists(cut + ".checkpoint"));
+  }
+}
+
+TEST_CASE("same scene, seed and thread count give the same run", "[verification][solver]") {
+  const auto sc = scene("det.toml", "0.05 s", 2);
+  const auto a = (cli_dir() / "det_a.h5").string(), b = (cli_dir() / "det_b.h5").string();
+  REQUIRE(solver(sc + " -q -o " + a).code == 0);
+  REQUIRE(solver(sc + " -q -o " + b).code == 0);
+  CHECK(last_positions(a) == last_positions(b));
+}
+
+TEST_CASE("bad scenes: one line naming the key, non-zero exit, no run file", "[solver][errors]") {
+  const auto out = (cli_dir() / "bad.h5").string();
+  struct Case {
+    std::string extra, expect;
+  };
+  const Case cases[] = {
+      {"[wall.floor2]\nnormall = [0, 0, 1]\n", "normall"},
+      {"[spheres.more]\ncount = 3\nradius = \"-1 mm\"\n", "radius"},
+      {"[spheres.more]\ncount = 3\nradius = \"2 kPa\"\n", "stress"},
+      {"[walls.x]\nnormal = [0, 0, 1]\n", "unknown section"},
+      {"[grid.g]\nfile = \"/nonexistent/grid.h5\"\nmaterial = \"agg\"\n", "/nonexistent/grid.h5"},
+      {"[material.steel]\ndensity = 7800\n[wall.z]\nmaterial = \"steel\"\n[contact.default]\n", "contact"},
+      {"[wall.q]\nnormal = [0, 0, 0]\nmaterial = \"wall\"\n", "normal"},
+      {"[wall.q]\nmaterial = \"rubber\"\n", "rubber"},
+      {"[spheres.more]\ncount = 3\nradius = \"nan mm\"\n", "not a finite"},
+  };
+  for (const auto& c : cases) {
+    fs::remove(out);
+    const auto sc = scene("bad.toml", "0.01 s", 1, "\n" + c.extra);
+    const Run r = solver(sc + " -q -o " + out);
+    INFO(c.extra << " -> " << r.err);
+    CHECK(r.code != 0);
+    CHECK(lines(r.err) == 1);
+    CHECK_THAT(r.err, Contains(c.expect));
+    CHECK_FALSE(fs::exists(out));
+    CHECK_FALSE(fs::exists(out + ".partial"));
+  }
+  const Run m = solver("/nonexistent/scene.toml -o " + out);
+  CHECK(m.code != 0);
+  CHECK_THAT(m.err, Contains("/nonexistent/scene.toml"));
+}
