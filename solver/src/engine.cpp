@@ -77,13 +77,13 @@ double Engine::critical_dt(double safety) const {
 }
 
 void Engine::step() {
-  if (nl.stale(p) || bonds_seen_ != bonds.size())
+  if (nl.stale(p, threads) || bonds_seen_ != bonds.size())
     rebuild();
   std::fill(p.force.begin(), p.force.end(), V4{});
   std::fill(p.torque.begin(), p.torque.end(), V4{});
   for (auto& w : walls)
     w.force = V4{};
-  pair_forces(p, nl, table, dt, threads);
+  pair_forces(p, nl, table, dt, threads, buffers);
   if (!bonds.empty()) {
     const int broke = bond_forces(p, bonds, table, dt);
     if (broke > 0) {
@@ -93,7 +93,7 @@ void Engine::step() {
     }
   }
   wall_forces(p, walls, table, dt);
-  integrate_spheres(p, gravity, dt, alpha);
+  integrate_spheres(p, gravity, dt, alpha, threads);
   if (!clumps.empty())
     integrate_clumps(p, clumps, gravity, dt, alpha);
   for (auto& w : walls) {

@@ -7,9 +7,10 @@ inline double damp(double f, double v, double alpha) {
 }
 } // namespace
 
-void integrate_spheres(Particles& p, const V4& g, double dt, double alpha) {
-  const size_t n = p.size();
-  for (size_t i = 0; i < n; ++i) {
+void integrate_spheres(Particles& p, const V4& g, double dt, double alpha, int threads) {
+  const long n = static_cast<long>(p.size());
+#pragma omp parallel for num_threads(threads) schedule(static)
+  for (long i = 0; i < n; ++i) {
     V4& v = p.vel[i];
     if (v.w == 0) {
       if (p.body[i] < 0) { // fixed or velocity-controlled sphere: moves at its set velocity

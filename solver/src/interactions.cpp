@@ -51,7 +51,8 @@ inline bool pair_kernel(const Particles& P, int i, int jj, const contact::Linear
 
 } // namespace
 
-void pair_forces(Particles& P, NeighborList& nl, const ContactTable& t, double dt, int threads) {
+void pair_forces(Particles& P, NeighborList& nl, const ContactTable& t, double dt, int threads,
+                 ThreadBuffers& tb_all) {
   const int n = static_cast<int>(P.size());
   if (threads <= 1) {
     for (int i = 0; i < n; ++i) {
@@ -72,14 +73,19 @@ void pair_forces(Particles& P, NeighborList& nl, const ContactTable& t, double d
     }
     return;
   }
-  std::vector<std::vector<V4>> fbuf(threads), tbuf(threads);
+  auto& fbuf = tb_all.force;
+  auto& tbuf = tb_all.torque;
+  fbuf.resize(threads);
+  tbuf.resize(threads);
 #pragma omp parallel num_threads(threads)
   {
     const int tid = omp_get_thread_num();
     auto& fb = fbuf[tid];
     auto& tb = tbuf[tid];
-    fb.assign(n, V4{});
-    tb.assign(n, V4{});
+    if (fb.size() != static_cast<size_t>(n)) {
+      fb.assign(n, V4{});
+      tb.assign(n, V4{});
+    }
 #pragma omp for schedule(static)
     for (int i = 0; i < n; ++i) {
       V4 fi{}, ti{};
@@ -102,6 +108,8 @@ void pair_forces(Particles& P, NeighborList& nl, const ContactTable& t, double d
       for (int q = 0; q < threads; ++q) {
         add(P.force[i], fbuf[q][i]);
         add(P.torque[i], tbuf[q][i]);
+        fbuf[q][i] = V4{};
+        tbuf[q][i] = V4{};
       }
   }
 }

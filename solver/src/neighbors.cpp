@@ -50,16 +50,18 @@ std::uint64_t pair_key(std::int32_t a, std::int32_t b) {
 
 } // namespace
 
-bool NeighborList::stale(const Particles& p) const {
+bool NeighborList::stale(const Particles& p, int threads) const {
   if (pos0_.size() != p.size())
     return true;
   const double lim = 0.25 * skin * skin;
-  for (size_t i = 0; i < p.size(); ++i) {
+  const long n = static_cast<long>(p.size());
+  int moved = 0;
+#pragma omp parallel for num_threads(threads) reduction(| : moved) schedule(static)
+  for (long i = 0; i < n; ++i) {
     const V4 d = p.pos[i] - pos0_[i];
-    if (dot(d, d) > lim)
-      return true;
+    moved |= dot(d, d) > lim;
   }
-  return false;
+  return moved != 0;
 }
 
 void NeighborList::build(const Particles& p, const std::function<bool(int, int)>& excluded) {

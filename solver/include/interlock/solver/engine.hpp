@@ -24,6 +24,7 @@ struct Engine {
   int threads = 1;
   bool sort = true;   // re-sort spheres by position at each rebuild
   int bonds_broken = 0;
+  ThreadBuffers buffers; // scratch of the threaded pair loop (not state)
 
 
   void step();

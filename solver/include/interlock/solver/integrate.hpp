@@ -8,6 +8,6 @@ namespace interlock::solver {
 
 // Free spheres only (inverse mass > 0); clump members and fixed spheres are left alone.
 // Returns nothing; forces include contacts, bonds and walls, gravity is added here.
-void integrate_spheres(Particles& p, const V4& gravity, double dt, double alpha);
+void integrate_spheres(Particles& p, const V4& gravity, double dt, double alpha, int threads = 1);
 
 } // namespace interlock::solver

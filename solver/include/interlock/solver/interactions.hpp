@@ -28,7 +28,11 @@ struct ContactTable {
 // Adds contact forces and torques to p.force / p.torque. With threads > 1 the writes to a
 // pair's second sphere go to per-thread buffers reduced in a fixed order (same result for the
 // same thread count).
-void pair_forces(Particles& p, NeighborList& nl, const ContactTable& t, double dt, int threads);
+struct ThreadBuffers {
+  std::vector<std::vector<V4>> force, torque; // per thread, kept between steps
+};
+void pair_forces(Particles& p, NeighborList& nl, const ContactTable& t, double dt, int threads,
+                 ThreadBuffers& buffers);
 
 // Parallel bonds, and the linear contact acting beside each intact bond, measured from the
 // distance at formation (PFC's reference gap: an assembly is stress-free when bonded).

@@ -18,7 +18,7 @@ public:
   int builds = 0;
 
   // Rebuild when any sphere moved more than half the skin since the last build.
-  bool stale(const Particles& p) const;
+  bool stale(const Particles& p, int threads = 1) const;
   // `excluded(i, j)`: pairs never in contact here (same clump, bonded).
   void build(const Particles& p, const std::function<bool(int, int)>& excluded);
   size_t entries() const { return j.size(); }
