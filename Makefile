@@ -41,6 +41,7 @@ bench: build
 	$(BUILD)/bench/bench_clumpgen
 	$(BUILD)/bench/bench_postproc
 	bench/solver_vs_peers.sh $(BUILD)
+	$(BUILD)/bench/bench_solver_bodies 1
 
 demo: build
 	@mkdir -p $(OUT)

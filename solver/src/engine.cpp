@@ -95,7 +95,7 @@ void Engine::step() {
   wall_forces(p, walls, table, dt);
   integrate_spheres(p, gravity, dt, alpha, threads);
   if (!clumps.empty())
-    integrate_clumps(p, clumps, gravity, dt, alpha);
+    integrate_clumps(p, clumps, gravity, dt, alpha, threads);
   for (auto& w : walls) {
     if (w.servo) {
       // Stress control along the normal: approach while the spheres push less than the target.

@@ -167,6 +167,7 @@ void write_static(H5File& f, const Setup& st, const Scene& sc, const std::string
   f.group("/materials");
   f.attr("/materials", "names", mats);
   f.attr("/", "dt", st.engine.dt);
+  f.attr("/", "density_scaling", st.density_scaling);
   for (const auto& g : st.grids) {
     // The specimen's tags travel with the run: sphere k of the grid is run id first_id + k.
     write_grid_tags(f, g.name, g.first_id, g.spec.spheres.tag, g.spec.junctions, g.spec.ribs);

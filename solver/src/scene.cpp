@@ -46,6 +46,18 @@ void declare_wall(ParamSet& p) {
   p.real("servo_max_speed", "0.1", Dim::None, "", 0, kInf, false, "servo speed limit, m/s");
 }
 
+void declare_membrane(ParamSet& p) {
+  p.vec3("centre", "0 0 0", Dim::Length, "m", "centre of the cylinder's base");
+  p.real("radius", "152.5", Dim::Length, "mm", 0, kInf, true, "cylinder radius (seed 004: 305 mm specimen)");
+  p.real("height", "610", Dim::Length, "mm", 0, kInf, true, "cylinder height");
+  p.integer("layers", 8, 1, 1000, "segment layers along the height (seed 004: 8)");
+  p.integer("segments", 12, 3, 1000, "segments around the circumference (seed 004: 12)");
+  p.real("pressure", "34.5", Dim::Stress, "kPa", 0, kInf, true, "confining stress each segment servos to");
+  p.real("gain", "1e-6", Dim::None, "", 0, kInf, true, "servo gain, m/s per Pa");
+  p.real("max_speed", "0.05", Dim::None, "", 0, kInf, true, "servo speed limit, m/s");
+  p.text("material", "membrane", "material of the segments (seed 004: frictionless against ballast)");
+}
+
 void declare_grid(ParamSet& p) {
   p.text("file", "", "specimen file from gridgen (grid.h5)");
   p.vec3("offset", "0 0 0", Dim::Length, "m", "added to the grid's coordinates");
@@ -86,6 +98,9 @@ void declare_run(ParamSet& p) {
   p.real("dt_safety", "0.5", Dim::None, "", 0, 1, true, "safety factor on the critical time step");
   p.vec3("gravity", "0 0 -9.81", Dim::Length, "m", "gravity, m/s2");
   p.real("local_damping", "0", Dim::None, "", 0, 1, false, "PFC local damping alpha (seeds: 0.7)");
+  p.real("density_scaling", "1", Dim::None, "", 0, kInf, true,
+         "multiplies every mass and moment of inertia (quasi-static runs; the time step grows "
+         "with its square root); reported in run.h5");
   p.real("skin", "1", Dim::Length, "mm", 0, kInf, true, "Verlet skin");
   p.integer("threads", 1, 1, 256, "OpenMP threads (results are reproducible per thread count)");
   p.real("frame_interval", "0", Dim::Time, "s", 0, kInf, false, "frames in run.h5 every (0: first and last only)");
@@ -98,6 +113,9 @@ const std::vector<SectionKind>& section_kinds() {
       {"material", declare_material, "a solid material: [material.NAME]"},
       {"contact", declare_contact, "linear contact law for a pair of materials: [contact.NAME]"},
       {"wall", declare_wall, "a plane or rectangle, velocity or servo controlled: [wall.NAME]"},
+      {"membrane", declare_membrane,
+       "a cylinder of rigid segments moving radially only, each servoed to the confining stress "
+       "(seed 004's 8 x 12 membrane): [membrane.NAME]"},
       {"grid", declare_grid, "a bonded-sphere specimen from gridgen: [grid.NAME]"},
       {"clumps", declare_clumps, "clumps from a clumpgen library placed in a box: [clumps.NAME]"},
       {"spheres", declare_spheres, "free spheres from a file or placed in a box: [spheres.NAME]"},

@@ -188,6 +188,34 @@ Setup build_setup(const Scene& sc) {
     e.walls.push_back(w);
   }
 
+  for (const auto* s : sc.of("membrane")) {
+    // Rectangles on the faces of a regular prism around the cylinder (tangent at its radius): each
+    // moves along its inward normal only (radially) under its own servo.
+    const V4 c = v4(s->params.get_vec3("centre"));
+    const double R = s->params.get_real("radius"), H = s->params.get_real("height");
+    const int nl = static_cast<int>(s->params.get_int("layers")), ns = static_cast<int>(s->params.get_int("segments"));
+    const double half_w = R * std::tan(kPi / ns), half_h = H / (2 * nl);
+    for (int l = 0; l < nl; ++l)
+      for (int k = 0; k < ns; ++k) {
+        const double th = 2 * kPi * (k + 0.5) / ns;
+        Wall w;
+        w.name = fmt::format("{}.{}.{}", s->name, l, k);
+        w.normal = {-std::cos(th), -std::sin(th), 0, 0};
+        w.point = {c.x + R * std::cos(th), c.y + R * std::sin(th), c.z + (2 * l + 1) * half_h, 0};
+        w.u = {-std::sin(th), std::cos(th), 0, 0};
+        w.v = cross(w.normal, w.u);
+        w.half_u = half_w;
+        w.half_v = half_h;
+        w.material = material(*s);
+        w.servo = true;
+        w.servo_target = s->params.get_real("pressure");
+        w.servo_area = 4 * half_w * half_h;
+        w.servo_gain = s->params.get_real("gain");
+        w.servo_max_speed = s->params.get_real("max_speed");
+        e.walls.push_back(w);
+      }
+  }
+
   for (const auto* s : sc.of("grid")) {
     GridRecord g;
     g.name = s->name;
@@ -280,6 +308,20 @@ Setup build_setup(const Scene& sc) {
   }
   if (e.p.size() == 0)
     fail(sc.path, "the scene holds no spheres, clumps or grids");
+  // Density scaling: inertia only (masses and moments), so quasi-static runs take larger steps.
+  st.density_scaling = run.get_real("density_scaling");
+  if (st.density_scaling != 1) {
+    const double f = st.density_scaling;
+    for (size_t i = 0; i < e.p.size(); ++i) {
+      e.p.vel[i].w /= f;
+      e.p.omega[i].w /= f;
+      e.p.inv_mass_c[i] /= f;
+    }
+    for (auto& c : e.clumps) {
+      c.mass *= f;
+      c.inertia = f * c.inertia;
+    }
+  }
   e.rebuild();
   e.dt = run.get_real("dt") > 0 ? run.get_real("dt") : e.critical_dt(run.get_real("dt_safety"));
   return st;

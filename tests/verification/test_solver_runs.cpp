@@ -186,3 +186,98 @@ TEST_CASE("bad scenes: one line naming the key, non-zero exit, no run file", "[s
   CHECK(m.code != 0);
   CHECK_THAT(m.err, Contains("/nonexistent/scene.toml"));
 }
+
+TEST_CASE("membrane segments servo a packing to the confining stress; density scaling",
+          "[verification][solver]") {
+  const std::string text = R"(
+[run]
+duration = "0.4 s"
+local_damping = 0.7
+series_interval = "1 ms"
+gravity = [0, 0, 0]
+density_scaling = DS
+
+[material.agg]
+density = 2650
+[material.membrane]
+density = 7800
+
+[contact.default]
+emod = "20 MPa"
+kappa = 1.5
+mu = 0.5
+[contact.frictionless]
+between = "agg membrane"
+emod = "20 MPa"
+kappa = 1.5
+mu = 0
+
+[spheres.bed]
+count = 120
+radius = "3 mm"
+region_lo = [-0.02, -0.02, 0.0]
+region_hi = [0.02, 0.02, 0.06]
+seed = 5
+
+[membrane.m]
+radius = "30 mm"
+height = "60 mm"
+layers = 2
+segments = 8
+pressure = "5 kPa"
+gain = 2e-5
+max_speed = 0.2
+
+[wall.floor]
+material = "membrane"
+[wall.top]
+point = [0, 0, 0.06]
+normal = [0, 0, -1]
+half_u = "40 mm"
+half_v = "40 mm"
+material = "membrane"
+servo_stress = "5 kPa"
+servo_area = 0.0028274
+servo_gain = 2e-5
+servo_max_speed = 0.2
+)";
+  auto write = [&](const std::string& name, const std::string& ds) {
+    std::string t = text;
+    t.replace(t.find("DS"), 2, ds);
+    const auto p = cli_dir() / name;
+    std::ofstream(p) << t;
+    return p.string();
+  };
+  const auto out = (cli_dir() / "membrane.h5").string();
+  const Run r = solver(write("membrane.toml", "1") + " -q -o " + out);
+  INFO(r.err);
+  REQUIRE(r.code == 0);
+  // Every segment that touches the packing ends near 5 kPa; together they average it.
+  double mean = 0;
+  int touching = 0;
+  for (int l = 0; l < 2; ++l)
+    for (int k = 0; k < 8; ++k) {
+      const auto s = column(out, "wall.m." + std::to_string(l) + "." + std::to_string(k) + ".normal_stress [Pa]");
+      double m = 0;
+      for (size_t q = s.size() - 50; q < s.size(); ++q)
+        m += s[q] / 50;
+      if (m > 0) {
+        mean += m;
+        ++touching;
+      }
+      // Segments move radially only: their points stay on their own ray.
+      const auto x = column(out, "wall.m." + std::to_string(l) + "." + std::to_string(k) + ".x [m]");
+      const auto y = column(out, "wall.m." + std::to_string(l) + "." + std::to_string(k) + ".y [m]");
+      const double th = 2 * M_PI * (k + 0.5) / 8;
+      CHECK(std::abs(-std::sin(th) * x.back() + std::cos(th) * y.back()) < 1e-12);
+    }
+  REQUIRE(touching >= 8);
+  CHECK(mean / touching == Approx(5e3).epsilon(0.1));
+  // Density scaling by 100 makes the critical time step 10 times longer.
+  const auto out100 = (cli_dir() / "membrane100.h5").string();
+  REQUIRE(solver(write("membrane100.toml", "100") + " -q -o " + out100).code == 0);
+  const double dt1 = interlock::H5File::open(out).attr_number("/", "dt");
+  const double dt100 = interlock::H5File::open(out100).attr_number("/", "dt");
+  CHECK(dt100 / dt1 == Approx(10).epsilon(1e-6));
+  CHECK(interlock::H5File::open(out100).attr_number("/", "density_scaling") == 100);
+}

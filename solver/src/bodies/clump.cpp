@@ -97,8 +97,13 @@ int add_clump(Particles& p, std::vector<Clump>& clumps, const ClumpTemplate& t, 
   return index;
 }
 
-void integrate_clumps(Particles& p, std::vector<Clump>& clumps, const V4& g, double dt, double alpha) {
-  for (auto& c : clumps) {
+void integrate_clumps(Particles& p, std::vector<Clump>& clumps, const V4& g, double dt, double alpha,
+                      int threads) {
+  // Each clump reads its members' forces and writes only its own members: independent.
+  const long nc = static_cast<long>(clumps.size());
+#pragma omp parallel for num_threads(threads) schedule(static)
+  for (long ci = 0; ci < nc; ++ci) {
+    auto& c = clumps[ci];
     V4 F{c.mass * g.x, c.mass * g.y, c.mass * g.z, 0}, T{};
     for (size_t m = 0; m < c.member_id.size(); ++m) {
       const int i = p.index_of[c.member_id[m]];

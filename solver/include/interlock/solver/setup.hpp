@@ -21,6 +21,7 @@ struct Setup {
   std::vector<std::string> materials;
   std::vector<GridRecord> grids;
   double duration = 0, frame_dt = 0, series_dt = 0, checkpoint_dt = 0;
+  double density_scaling = 1;
 };
 
 // Throws Error naming the scene, section, key and value on anything inconsistent (a missing

@@ -34,7 +34,7 @@ int add_clump(Particles& p, std::vector<Clump>& clumps, const ClumpTemplate& t, 
 
 // Sums member forces, integrates the bodies (gravity, local damping alpha) and moves members.
 void integrate_clumps(Particles& p, std::vector<Clump>& clumps, const V4& gravity, double dt,
-                      double alpha);
+                      double alpha, int threads = 1);
 
 // Places the members from the body state (positions, velocities, spins).
 void place_members(Particles& p, const Clump& c);
