@@ -84,6 +84,7 @@ template <class IO, class N> void neighbors(IO& io, N& nl) {
   io.vec(nl.start);
   io.vec(nl.j);
   io.vec(nl.fs);
+  io.vec(nl.mr);
   io.pod(nl.skin);
   io.pod(nl.builds);
   io.vec(nl.pos0_);
@@ -95,7 +96,7 @@ template <class IO, class W> void wall(IO& io, W& w) {
   io.pod(w.point), io.pod(w.normal), io.pod(w.u), io.pod(w.v), io.pod(w.half_u), io.pod(w.half_v);
   io.pod(w.velocity), io.pod(w.material), io.pod(w.servo), io.pod(w.servo_target);
   io.pod(w.servo_area), io.pod(w.servo_gain), io.pod(w.servo_max_speed), io.pod(w.force);
-  io.vec(w.cand), io.vec(w.fs), io.vec(w.cand_id);
+  io.vec(w.cand), io.vec(w.fs), io.vec(w.mr), io.vec(w.cand_id);
 }
 
 template <class IO, class C> void clump(IO& io, C& c) {

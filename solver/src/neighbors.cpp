@@ -15,30 +15,35 @@ public:
       cap *= 2;
     keys_.assign(cap, kEmpty);
     vals_.resize(cap);
+    mvals_.resize(cap);
     mask_ = cap - 1;
   }
-  void put(std::uint64_t k, const V4& v) {
+  void put(std::uint64_t k, const V4& v, const V4& m) {
     size_t h = hash(k);
     while (keys_[h] != kEmpty && keys_[h] != k)
       h = (h + 1) & mask_;
     keys_[h] = k;
     vals_[h] = v;
+    mvals_[h] = m;
   }
-  const V4* get(std::uint64_t k) const {
+  // Index of k's slot, or -1.
+  long find(std::uint64_t k) const {
     size_t h = hash(k);
     while (keys_[h] != kEmpty) {
       if (keys_[h] == k)
-        return &vals_[h];
+        return static_cast<long>(h);
       h = (h + 1) & mask_;
     }
-    return nullptr;
+    return -1;
   }
+  const V4& val(long h) const { return vals_[h]; }
+  const V4& mval(long h) const { return mvals_[h]; }
 
 private:
   static constexpr std::uint64_t kEmpty = ~0ull;
   size_t hash(std::uint64_t k) const { return (k * 0x9E3779B97F4A7C15ull >> 17) & mask_; }
   std::vector<std::uint64_t> keys_;
-  std::vector<V4> vals_;
+  std::vector<V4> vals_, mvals_;
   size_t mask_ = 0;
 };
 
@@ -75,7 +80,7 @@ void NeighborList::build(const Particles& p, const std::function<bool(int, int)>
     for (size_t i = 0; i < n; ++i)
       for (std::int32_t k = start[i]; k < start[i + 1]; ++k)
         if (fs[k].w != 0)
-          old.put(pair_key(old_id_[i], old_id_[j[k]]), fs[k]);
+          old.put(pair_key(old_id_[i], old_id_[j[k]]), fs[k], k < static_cast<std::int32_t>(mr.size()) ? mr[k] : V4{});
 
   double rmax = 0;
   double lo[3] = {1e300, 1e300, 1e300}, hi[3] = {-1e300, -1e300, -1e300};
@@ -109,6 +114,7 @@ void NeighborList::build(const Particles& p, const std::function<bool(int, int)>
   start.assign(n + 1, 0);
   j.clear();
   fs.clear();
+  mr.clear();
   std::vector<std::int32_t> row;
   for (size_t i = 0; i < n; ++i) {
     const auto& q = p.pos[i];
@@ -135,8 +141,9 @@ void NeighborList::build(const Particles& p, const std::function<bool(int, int)>
     std::sort(row.begin(), row.end());
     for (std::int32_t o : row) {
       j.push_back(o);
-      const V4* h = old.get(pair_key(p.id[i], p.id[o]));
-      fs.push_back(h ? *h : V4{});
+      const long h = old.find(pair_key(p.id[i], p.id[o]));
+      fs.push_back(h >= 0 ? old.val(h) : V4{});
+      mr.push_back(h >= 0 ? old.mval(h) : V4{});
     }
     start[i + 1] = static_cast<std::int32_t>(j.size());
   }

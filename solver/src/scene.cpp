@@ -27,6 +27,10 @@ void declare_contact(ParamSet& p) {
   p.real("kn", "1e5", Dim::Stiffness, "N/m", 0, kInf, false, "normal stiffness (form = direct)");
   p.real("ks", "1e5", Dim::Stiffness, "N/m", 0, kInf, false, "shear stiffness (form = direct)");
   p.real("mu", "0.5", Dim::None, "", 0, 10, false, "friction coefficient");
+  p.text("normal", "linear", "normal part (contact/registry.hpp)");
+  p.text("tangential", "coulomb", "tangential part");
+  p.text("rolling", "none", "rolling part: none or elastic_plastic");
+  p.real("mu_r", "0", Dim::None, "", 0, 10, false, "rolling resistance coefficient (rolling = elastic_plastic)");
   p.real("gamma_n", "0", Dim::None, "", 0, kInf, false,
          "normal viscous damping per unit effective mass, 1/s (0: none)");
 }

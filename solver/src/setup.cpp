@@ -1,5 +1,7 @@
 #include "interlock/solver/setup.hpp"
 
+#include "interlock/solver/contact/registry.hpp"
+
 #include "interlock/core/clumps.hpp"
 #include "interlock/core/error.hpp"
 #include "interlock/core/specimen_io.hpp"
@@ -129,6 +131,13 @@ Setup build_setup(const Scene& sc) {
     c.ks = s.params.get_real("ks");
     c.mu = s.params.get_real("mu");
     c.gamma_n = s.params.get_real("gamma_n");
+    const std::string w = where(sc, s);
+    contact::part_id(contact::PartKind::Normal, s.params.get_text("normal"), w);
+    contact::part_id(contact::PartKind::Tangential, s.params.get_text("tangential"), w);
+    c.rolling = contact::part_id(contact::PartKind::Rolling, s.params.get_text("rolling"), w);
+    c.mu_r = s.params.get_real("mu_r");
+    if (c.rolling == 1 && !(c.mu_r > 0))
+      fail(w, "mu_r", s.params.value_text("mu_r"), "rolling = elastic_plastic needs mu_r > 0");
     if (c.deformability && !(c.emod > 0))
       fail(where(sc, s), "emod", s.params.value_text("emod"), "must be positive for form = deformability");
     if (!c.deformability && !(c.kn > 0 && c.ks > 0))

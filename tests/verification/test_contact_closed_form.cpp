@@ -161,3 +161,36 @@ TEST_CASE("sphere on an incline: rolls at 5/7 g sin(theta) below the slip limit,
   CHECK(incline_distance(th_slide, mu_slide, t) ==
         Approx(0.5 * g * (std::sin(th_slide) - mu_slide * std::cos(th_slide)) * t * t).epsilon(0.01));
 }
+
+TEST_CASE("rolling resistance: a rolling sphere stops after 7 v0^2 / (10 mu_r g)", "[verification][contact]") {
+  // Plastic rolling moment mu_r R F_n against the rolling: a = -(5/7) mu_r g for a solid sphere.
+  const double r = 0.005, m = sphere_mass(r), kn = 1e6, mu_r = 0.1, v0 = 0.1, g = 9.81;
+  Engine e = engine(kn, kn, 2 * std::sqrt(kn / m), 0.5, 2e-6);
+  auto& c = e.table.p[0];
+  c.rolling = 1;
+  c.mu_r = mu_r;
+  e.gravity = {0, 0, -g, 0};
+  e.walls.push_back(plane({0, 0, 0, 0}, {0, 0, 1, 0}));
+  e.p.add({0, 0, r - m * g / kn, 0}, r, m, 0, -1);
+  e.p.vel[0].x = v0;
+  e.p.omega[0].y = v0 / r; // rolling without slip
+  double x_stop = 0;
+  for (int s = 0; s < 200000; ++s) {
+    e.step();
+    if (e.p.vel[0].x <= 0) {
+      x_stop = e.p.pos[0].x;
+      break;
+    }
+  }
+  CHECK(x_stop == Approx(7 * v0 * v0 / (10 * mu_r * g)).epsilon(0.02));
+  // Without the part the sphere keeps rolling.
+  Engine f = engine(kn, kn, 2 * std::sqrt(kn / m), 0.5, 2e-6);
+  f.gravity = {0, 0, -g, 0};
+  f.walls.push_back(plane({0, 0, 0, 0}, {0, 0, 1, 0}));
+  f.p.add({0, 0, r - m * g / kn, 0}, r, m, 0, -1);
+  f.p.vel[0].x = v0;
+  f.p.omega[0].y = v0 / r;
+  for (int s = 0; s < 20000; ++s)
+    f.step();
+  CHECK(f.p.vel[0].x == Approx(v0).epsilon(1e-3));
+}

@@ -281,3 +281,16 @@ servo_max_speed = 0.2
   CHECK(dt100 / dt1 == Approx(10).epsilon(1e-6));
   CHECK(interlock::H5File::open(out100).attr_number("/", "density_scaling") == 100);
 }
+
+TEST_CASE("contact parts come from the registry; unknown names are refused", "[solver][errors]") {
+  const auto out = (cli_dir() / "parts.h5").string();
+  const auto ok = scene("parts_ok.toml", "0.01 s", 1, "\n[contact.agg-agg]\nbetween = \"agg agg\"\nrolling = \"elastic_plastic\"\nmu_r = 0.1\n");
+  CHECK(solver(ok + " -q -o " + out).code == 0);
+  const auto bad = scene("parts_bad.toml", "0.01 s", 1, "\n[contact.agg-agg]\nbetween = \"agg agg\"\nrolling = \"sticky\"\n");
+  const Run r = solver(bad + " -q -o " + out);
+  CHECK(r.code != 0);
+  CHECK(lines(r.err) == 1);
+  CHECK_THAT(r.err, Contains("sticky") && Contains("elastic_plastic"));
+  const auto zero = scene("parts_zero.toml", "0.01 s", 1, "\n[contact.agg-agg]\nbetween = \"agg agg\"\nrolling = \"elastic_plastic\"\n");
+  CHECK_THAT(solver(zero + " -q -o " + out).err, Contains("mu_r"));
+}

@@ -14,6 +14,7 @@ public:
   std::vector<std::int32_t> start; // size n + 1
   std::vector<std::int32_t> j;     // partner of entry k (> i)
   std::vector<V4> fs;              // shear force on j at entry k (w: 1 while in contact)
+  std::vector<V4> mr;              // rolling moment on j at entry k (rolling resistance)
   double skin = 1e-3;
   int builds = 0;
 

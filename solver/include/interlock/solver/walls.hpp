@@ -30,7 +30,7 @@ struct Wall {
   V4 force;
   // Candidate spheres (within skin of the wall) and their shear history.
   std::vector<std::int32_t> cand;
-  std::vector<V4> fs;
+  std::vector<V4> fs, mr; // shear force and rolling moment histories
   std::vector<std::int32_t> cand_id; // stable ids of cand at the last build
 
   bool finite() const { return std::isfinite(half_u) || std::isfinite(half_v); }

@@ -15,6 +15,8 @@ struct LinearParams {
   double emod = 0, kappa = 1;  // Pa, -, deformability form
   double gamma_n = 0;          // normal viscous damping per unit effective mass, 1/s
   double mu = 0;               // Coulomb friction coefficient
+  int rolling = 0;             // rolling part id (contact/registry.hpp): 0 none, 1 elastic_plastic
+  double mu_r = 0;             // rolling resistance coefficient
 };
 
 struct Stiffness {
