@@ -1,2 +1,6 @@
 add_subdirectory(unit)
 add_subdirectory(verification)
+# catch_discover_tests splits test names at ';' (a CMake list separator): such a test would run
+# as fragments that match nothing and "pass". Refuse the names instead.
+add_test(NAME test_names_are_discoverable
+  COMMAND sh -c "! grep -rn 'TEST_CASE(\"[^\"]*;' '${CMAKE_SOURCE_DIR}/tests'")

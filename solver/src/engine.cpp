@@ -85,7 +85,7 @@ void Engine::step() {
     w.force = V4{};
   pair_forces(p, nl, table, dt, threads, buffers);
   if (!bonds.empty()) {
-    const int broke = bond_forces(p, bonds, table, dt);
+    const int broke = bond_forces(p, bonds, table, dt, threads, buffers);
     if (broke > 0) {
       bonds_broken += broke;
       refresh_bonded();

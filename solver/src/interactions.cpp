@@ -125,12 +125,15 @@ void pair_forces(Particles& P, NeighborList& nl, const ContactTable& t, double d
   }
 }
 
-int bond_forces(Particles& P, std::vector<contact::Bond>& bonds, const ContactTable& t, double dt) {
-  int broke = 0;
-  for (auto& b : bonds) {
+namespace {
+// One bond: its loads on the two spheres (false when broken or already broken).
+inline bool bond_kernel(const Particles& P, contact::Bond& b, const ContactTable& t, double dt,
+                        int& i, int& j, contact::BondLoads& L) {
+  {
     if (b.broken)
-      continue;
-    const int i = P.index_of[b.a], j = P.index_of[b.b];
+      return false;
+    i = P.index_of[b.a];
+    j = P.index_of[b.b];
     const V4& pi = P.pos[i];
     const V4& pj = P.pos[j];
     const V4 d = pj - pi;
@@ -143,11 +146,9 @@ int bond_forces(Particles& P, std::vector<contact::Bond>& bonds, const ContactTa
     k.vn = dot(vrel, k.n);
     k.vt = vrel - k.vn * k.n;
     k.dtheta = dt * (P.omega[j] - P.omega[i]);
-    contact::BondLoads L = contact::bond_step(b, k, dist, dt);
-    if (b.broken) {
-      ++broke;
-      continue;
-    }
+    L = contact::bond_step(b, k, dist, dt);
+    if (b.broken)
+      return false;
     // The linear contact beside the bond, from the reference distance d0.
     const double ov = b.d0 - dist;
     if (ov > 0) {
@@ -165,10 +166,66 @@ int bond_forces(Particles& P, std::vector<contact::Bond>& bonds, const ContactTa
     } else {
       b.contact_fs = V4{};
     }
-    add(P.force[j], L.fb);
-    sub(P.force[i], L.fb);
-    add(P.torque[j], L.tb);
-    add(P.torque[i], L.ta);
+  }
+  return true;
+}
+} // namespace
+
+int bond_forces(Particles& P, std::vector<contact::Bond>& bonds, const ContactTable& t, double dt,
+                int threads, ThreadBuffers& buf) {
+  const long nb = static_cast<long>(bonds.size());
+  auto was_broken = [&](long k) { return bonds[k].broken; };
+  int broke = 0;
+  if (threads <= 1) {
+    for (long k = 0; k < nb; ++k) {
+      const bool before = was_broken(k);
+      int i = 0, j = 0;
+      contact::BondLoads L;
+      if (bond_kernel(P, bonds[k], t, dt, i, j, L)) {
+        add(P.force[j], L.fb);
+        sub(P.force[i], L.fb);
+        add(P.torque[j], L.tb);
+        add(P.torque[i], L.ta);
+      } else if (!before && bonds[k].broken) {
+        ++broke;
+      }
+    }
+    return broke;
+  }
+  const int n = static_cast<int>(P.size());
+  buf.force.resize(threads);
+  buf.torque.resize(threads);
+#pragma omp parallel num_threads(threads) reduction(+ : broke)
+  {
+    const int tid = omp_get_thread_num();
+    auto& fb = buf.force[tid];
+    auto& tb = buf.torque[tid];
+    if (fb.size() != static_cast<size_t>(n)) {
+      fb.assign(n, V4{});
+      tb.assign(n, V4{});
+    }
+#pragma omp for schedule(static)
+    for (long k = 0; k < nb; ++k) {
+      const bool before = was_broken(k);
+      int i = 0, j = 0;
+      contact::BondLoads L;
+      if (bond_kernel(P, bonds[k], t, dt, i, j, L)) {
+        add(fb[j], L.fb);
+        sub(fb[i], L.fb);
+        add(tb[j], L.tb);
+        add(tb[i], L.ta);
+      } else if (!before && bonds[k].broken) {
+        ++broke;
+      }
+    }
+#pragma omp for schedule(static)
+    for (int i = 0; i < n; ++i)
+      for (int q = 0; q < threads; ++q) {
+        add(P.force[i], buf.force[q][i]);
+        add(P.torque[i], buf.torque[q][i]);
+        buf.force[q][i] = V4{};
+        buf.torque[q][i] = V4{};
+      }
   }
   return broke;
 }

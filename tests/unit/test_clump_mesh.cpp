@@ -141,7 +141,7 @@ TEST_CASE("non-manifold and self-intersecting meshes are refused", "[clumpgen][m
   CHECK_THROWS_WITH(clean_mesh(fin, false, "fin.stl", nullptr), Contains("non-manifold"));
 }
 
-TEST_CASE("meshes load from ASCII and binary STL, OBJ and PLY; bad files are named",
+TEST_CASE("meshes load from ASCII and binary STL, OBJ and PLY, bad files are named",
           "[clumpgen][mesh][io]") {
   const Mesh cube = box(2, 1, 1);
   const auto stl = scratch("cube.stl").string();

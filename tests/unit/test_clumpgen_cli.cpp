@@ -39,7 +39,7 @@ TEST_CASE("clumpgen synth, then a clump with every export", "[cli][clumpgen]") {
   CHECK(lines(slurp(d / "s.csv")) == 2);
 }
 
-TEST_CASE("clumpgen batch: a folder becomes one library; threads do not change it", "[cli][clumpgen]") {
+TEST_CASE("clumpgen batch: a folder becomes one library, threads do not change it", "[cli][clumpgen]") {
   const auto d = cli_dir() / "batch";
   fs::create_directories(d);
   REQUIRE(clumpgen("synth -q --count 3 -o " + (d / "scans").string()).code == 0);

@@ -194,7 +194,7 @@ TEST_CASE("resistance split on a hand-built contact set sums and matches hand ca
   CHECK(r.pr_g + r.fr_gs + r.fr_s == Approx(r.total));
 }
 
-TEST_CASE("postproc command line: a synthetic run, every analysis writes its files; bad input", "[postproc][cli]") {
+TEST_CASE("postproc command line: a synthetic run, every analysis writes its files, bad input", "[postproc][cli]") {
   const Specimen s = small_grid();
   std::vector<Frame> frames = {grid_frame(s, [](const Vec3& p) { return p; }),
                                grid_frame(s, [](const Vec3& p) { return Vec3{p[0] * 1.01, p[1], p[2]}; })};
@@ -273,7 +273,7 @@ TEST_CASE("postproc command line: a synthetic run, every analysis writes its fil
   CHECK_THAT(g.err, Contains("no grid tags"));
 }
 
-TEST_CASE("fields: displacement and rotation on a section plane; wall force against height",
+TEST_CASE("fields: displacement and rotation on a section plane, wall force against height",
           "[postproc][fields]") {
   Frame f0, f;
   for (int k = 0; k < 100; ++k) {

@@ -2,6 +2,8 @@
 // servo holding a target stress on a packing, a killed run resumed bit for bit, determinism.
 #include "../unit/cli_helpers.hpp"
 #include "interlock/core/h5.hpp"
+#include "interlock/core/specimen_io.hpp"
+#include "interlock/gridgen/generate.hpp"
 
 #include <catch2/catch.hpp>
 #include <cmath>
@@ -187,7 +189,7 @@ TEST_CASE("bad scenes: one line naming the key, non-zero exit, no run file", "[s
   CHECK_THAT(m.err, Contains("/nonexistent/scene.toml"));
 }
 
-TEST_CASE("membrane segments servo a packing to the confining stress; density scaling",
+TEST_CASE("membrane segments servo a packing to the confining stress, and density scaling",
           "[verification][solver]") {
   const std::string text = R"(
 [run]
@@ -282,7 +284,7 @@ servo_max_speed = 0.2
   CHECK(interlock::H5File::open(out100).attr_number("/", "density_scaling") == 100);
 }
 
-TEST_CASE("contact parts come from the registry; unknown names are refused", "[solver][errors]") {
+TEST_CASE("contact parts come from the registry, unknown names are refused", "[solver][errors]") {
   const auto out = (cli_dir() / "parts.h5").string();
   const auto ok = scene("parts_ok.toml", "0.01 s", 1, "\n[contact.agg-agg]\nbetween = \"agg agg\"\nrolling = \"elastic_plastic\"\nmu_r = 0.1\n");
   CHECK(solver(ok + " -q -o " + out).code == 0);
@@ -293,4 +295,36 @@ TEST_CASE("contact parts come from the registry; unknown names are refused", "[s
   CHECK_THAT(r.err, Contains("sticky") && Contains("elastic_plastic"));
   const auto zero = scene("parts_zero.toml", "0.01 s", 1, "\n[contact.agg-agg]\nbetween = \"agg agg\"\nrolling = \"elastic_plastic\"\n");
   CHECK_THAT(solver(zero + " -q -o " + out).err, Contains("mu_r"));
+}
+
+TEST_CASE("a bonded grid on a floor: two threads reproduce themselves and agree with one", "[verification][solver]") {
+  interlock::ParamSet p;
+  interlock::gridgen::declare_grid_params(p);
+  p.set("apertures-md", "2", "t");
+  p.set("apertures-cmd", "2", "t");
+  p.set("bond.md.emod", "800", "t");
+  p.set("bond.cmd.emod", "600", "t");
+  p.set("bond.cross.emod", "600", "t");
+  p.set("bond.junction.emod", "800", "t");
+  const auto grid = (cli_dir() / "g22.h5").string();
+  interlock::write_specimen(grid, interlock::gridgen::generate(interlock::gridgen::grid_spec(p)));
+  auto sc = [&](int threads) {
+    const auto path = cli_dir() / ("grid" + std::to_string(threads) + ".toml");
+    std::ofstream(path) << "[run]\nduration = \"0.002 s\"\nlocal_damping = 0.3\nthreads = " << threads
+                        << "\n[material.grid]\ndensity = 972\n[contact.default]\nemod = \"600 MPa\"\nmu = 0.44\n"
+                        << "[grid.g]\nfile = \"" << grid << "\"\noffset = [0, 0, 0.003]\n[wall.floor]\nmaterial = \"grid\"\n";
+    return path.string();
+  };
+  const auto a = (cli_dir() / "grid_a.h5").string(), b = (cli_dir() / "grid_b.h5").string(),
+             c = (cli_dir() / "grid_c.h5").string();
+  REQUIRE(solver(sc(2) + " -q -o " + a).code == 0);
+  REQUIRE(solver(sc(2) + " -q -o " + b).code == 0);
+  REQUIRE(solver(sc(1) + " -q -o " + c).code == 0);
+  const auto pa = last_positions(a), pb = last_positions(b), pc = last_positions(c);
+  CHECK(pa == pb);
+  REQUIRE(pa.size() == pc.size());
+  double worst = 0;
+  for (size_t k = 0; k < pa.size(); ++k)
+    worst = std::max(worst, std::abs(pa[k] - pc[k]));
+  CHECK(worst < 1e-9); // summation order differs between thread counts: round-off only
 }

@@ -37,7 +37,8 @@ void pair_forces(Particles& p, NeighborList& nl, const ContactTable& t, double d
 // Parallel bonds, and the linear contact acting beside each intact bond, measured from the
 // distance at formation (PFC's reference gap: an assembly is stress-free when bonded).
 // Returns how many bonds broke in this step.
-int bond_forces(Particles& p, std::vector<contact::Bond>& bonds, const ContactTable& t, double dt);
+int bond_forces(Particles& p, std::vector<contact::Bond>& bonds, const ContactTable& t, double dt,
+                int threads, ThreadBuffers& buffers);
 
 // Every contact as it stands (for frames): ids (sphere ids, or sphere id and wall index),
 // kind 0 sphere-sphere / 1 sphere-wall, contact point, normal (from the first to the second),
