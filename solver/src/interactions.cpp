@@ -60,28 +60,36 @@ __attribute__((always_inline)) inline bool pair_kernel(const Particles& P, int i
   return true;
 }
 
+// The contacts of sphere i's row of the half list; the pair's other sphere's loads go to
+// (F, T) (the state itself, or a thread's buffers), sphere i's to (Fi, Ti).
+__attribute__((always_inline)) inline void pair_row(const Particles& P, NeighborList& nl,
+                                                    const ContactTable& t, double dt, int i,
+                                                    std::vector<V4>& F, std::vector<V4>& T,
+                                                    std::vector<V4>& Fi, std::vector<V4>& Ti) {
+  V4 fi{}, ti{};
+  const int mi = P.material[i];
+  for (int k = nl.start[i]; k < nl.start[i + 1]; ++k) {
+    const int jj = nl.j[k];
+    PairOut o;
+    if (!pair_kernel(P, i, jj, t.get(mi, P.material[jj]), dt, nl.fs[k], nl.mr[k], o))
+      continue;
+    sub(fi, o.f);
+    add(ti, o.ti);
+    add(F[jj], o.f);
+    add(T[jj], o.tj);
+  }
+  add(Fi[i], fi);
+  add(Ti[i], ti);
+}
+
 } // namespace
 
 void pair_forces(Particles& P, NeighborList& nl, const ContactTable& t, double dt, int threads,
                  ThreadBuffers& tb_all) {
   const int n = static_cast<int>(P.size());
   if (threads <= 1) {
-    for (int i = 0; i < n; ++i) {
-      V4 fi{}, ti{};
-      const int mi = P.material[i];
-      for (int k = nl.start[i]; k < nl.start[i + 1]; ++k) {
-        const int jj = nl.j[k];
-        PairOut o;
-        if (!pair_kernel(P, i, jj, t.get(mi, P.material[jj]), dt, nl.fs[k], nl.mr[k], o))
-          continue;
-        sub(fi, o.f);
-        add(ti, o.ti);
-        add(P.force[jj], o.f);
-        add(P.torque[jj], o.tj);
-      }
-      add(P.force[i], fi);
-      add(P.torque[i], ti);
-    }
+    for (int i = 0; i < n; ++i)
+      pair_row(P, nl, t, dt, i, P.force, P.torque, P.force, P.torque);
     return;
   }
   auto& fbuf = tb_all.force;
@@ -98,22 +106,8 @@ void pair_forces(Particles& P, NeighborList& nl, const ContactTable& t, double d
       tb.assign(n, V4{});
     }
 #pragma omp for schedule(static)
-    for (int i = 0; i < n; ++i) {
-      V4 fi{}, ti{};
-      const int mi = P.material[i];
-      for (int k = nl.start[i]; k < nl.start[i + 1]; ++k) {
-        const int jj = nl.j[k];
-        PairOut o;
-        if (!pair_kernel(P, i, jj, t.get(mi, P.material[jj]), dt, nl.fs[k], nl.mr[k], o))
-          continue;
-        sub(fi, o.f);
-        add(ti, o.ti);
-        add(fb[jj], o.f);
-        add(tb[jj], o.tj);
-      }
-      add(fb[i], fi);
-      add(tb[i], ti);
-    }
+    for (int i = 0; i < n; ++i)
+      pair_row(P, nl, t, dt, i, fb, tb, fb, tb);
 #pragma omp for schedule(static)
     for (int i = 0; i < n; ++i)
       for (int q = 0; q < threads; ++q) {
