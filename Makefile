@@ -15,7 +15,14 @@ DEB_PKGS = build-essential cmake pkg-config \
 SUDO := $(shell [ "$$(id -u)" = 0 ] || echo sudo)
 STAMP := $(BUILD)/.deps-ok
 
-.PHONY: deps configure build test demo bench clean
+.PHONY: deps configure build test demo bench clean rib-tension
+
+# Laboratory tests (docs/protocols.md). SIZE=small (default, minutes) or paper (seed dimensions).
+SIZE      ?= small
+GRID      ?= seed000-biaxial65
+DIRECTION ?= MD CMD
+RIB_SIZE_small = --set run.density_scaling=100
+RIB_SIZE_paper = --set run.density_scaling=1
 
 deps: $(STAMP)
 $(STAMP):
@@ -55,6 +62,20 @@ demo: build
 	$(BUILD)/postproc/postproc roses $(OUT)/settle.h5 --contacts aggregate -o $(OUT)/settle
 	@echo "demo: wrote $(OUT)/grid.h5 (+ .vtp, .png), $(OUT)/clumps.h5 (+ clumps.csv, clumps_png/, clumps_vtk/),"
 	@echo "      $(OUT)/settle.h5 (+ settle_vtk/run.pvd) and $(OUT)/settle/ (curve and roses, CSV + PNG)"
+
+rib-tension: build
+	@[ -n "$(RIB_SIZE_$(SIZE))" ] || { echo "SIZE must be small or paper, not '$(SIZE)'"; exit 2; }
+	@mkdir -p $(OUT)/rib-tension
+	$(BUILD)/gridgen/gridgen --preset $(GRID) --apertures 3x3 -o $(OUT)/rib-tension/grid.h5 \
+	  --png $(OUT)/rib-tension/grid.png -q
+	@for d in $(DIRECTION); do \
+	  echo "rib-tension: $$d"; mkdir -p $(OUT)/rib-tension/$$d; \
+	  $(BUILD)/solver/solver examples/02-rib-tension/scene.toml -o $(OUT)/rib-tension/$$d/run.h5 -q \
+	    --set grid.g.file=$(OUT)/rib-tension/grid.h5 --set protocol.direction=$$d $(RIB_SIZE_$(SIZE)) --threads $(JOBS) && \
+	  $(BUILD)/postproc/postproc curves $(OUT)/rib-tension/$$d/run.h5 --x tension.strain --y tension.force_per_rib \
+	    -o $(OUT)/rib-tension/$$d -q && \
+	  $(BUILD)/postproc/postproc report $(OUT)/rib-tension/$$d/run.h5 -o $(OUT)/rib-tension/$$d | grep -E "J2|J5|peak|strain_at" \
+	  || exit 1; done
 
 clean:
 	rm -rf $(BUILD) $(OUT)

@@ -1,5 +1,6 @@
 #include "interlock/postproc/analyses.hpp"
 
+#include "interlock/core/atomic_file.hpp"
 #include "interlock/core/error.hpp"
 #include "interlock/postproc/fields.hpp"
 #include "interlock/postproc/grid_analyses.hpp"
@@ -11,6 +12,7 @@
 #include <cmath>
 #include <filesystem>
 #include <fmt/format.h>
+#include <fstream>
 #include <iostream>
 
 namespace interlock::postproc {
@@ -302,6 +304,25 @@ void run_curves(const RunFile& r, const Options& o, std::vector<std::string>& w)
   emit(w, png);
 }
 
+void run_report(const RunFile& r, const Options& o, std::vector<std::string>& w) {
+  const auto rep = r.report();
+  if (rep.empty())
+    fail(r.path(), "the run has no /report (plain scenes have none; protocols write one)");
+  const auto csv = out(o, "report.csv");
+  AtomicPath a(csv);
+  {
+    std::ofstream f(a.tmp());
+    f << "# figures measured by the run's stages: " << r.path() << "\nfigure,value\n";
+    for (const auto& [k, v] : rep)
+      f << k << "," << fmt::format("{:.9g}", v) << "\n";
+  }
+  a.commit();
+  emit(w, csv);
+  if (!o.quiet)
+    for (const auto& [k, v] : rep)
+      std::cout << fmt::format("{:<48} {:.6g}\n", k, v);
+}
+
 } // namespace
 
 const std::vector<Analysis>& analyses() {
@@ -314,6 +335,7 @@ const std::vector<Analysis>& analyses() {
       {"resistance", "PR_g, FR_gs, FR_s and their shares over the test (seed 001 eqs 18-19)", run_resistance},
       {"fields", "section displacements, wall force against height, plate settlement and tilt (seed 002)", run_fields},
       {"curves", "any logged series against any other", run_curves},
+      {"report", "the figures a protocol run measured (density, peak force, J2%, ...) as CSV", run_report},
   };
   return a;
 }

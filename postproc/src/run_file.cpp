@@ -76,6 +76,20 @@ Frame RunFile::frame(size_t k) const {
   return read_run_frame(H5File::open(path_), static_cast<long>(k));
 }
 
+std::vector<std::pair<std::string, double>> RunFile::report() const {
+  const H5File f = H5File::open(path_);
+  std::vector<std::pair<std::string, double>> r;
+  if (!f.exists("/report"))
+    return r;
+  const auto names = lines_of(f.attr_text("/report", "names"));
+  const auto values = f.exists("/report/values") ? f.read_f64("/report/values") : std::vector<double>{};
+  if (names.size() != values.size() && !(values.empty() && names.size() == 1 && names[0].empty()))
+    fail(path_, "/report: names and values disagree");
+  for (size_t k = 0; k < values.size(); ++k)
+    r.emplace_back(names[k], values[k]);
+  return r;
+}
+
 Series RunFile::series() const {
   const H5File f = H5File::open(path_);
   Series s;

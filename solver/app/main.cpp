@@ -15,9 +15,12 @@ int main(int argc, char** argv) {
   std::string scene_path;
   solver::RunOptions o;
   bool markdown = false;
+  std::vector<std::string> overrides;
   app.add_option("scene", scene_path, "scene file (TOML)");
   app.add_option("-o,--output", o.output, "run file (HDF5)")->capture_default_str();
   app.add_option("--vtk", o.vtk_dir, "also write a ParaView series (frame_*.vtp, run.pvd) here");
+  app.add_option("--set", overrides, "SECTION.KEY=VALUE: override a scene key (repeatable), e.g. "
+                                     "--set protocol.normal_stress=50kPa --set run.threads=2");
   app.add_flag("--resume", o.resume, "continue a stopped run from its last checkpoint");
   app.add_option("--threads", o.threads, "OpenMP threads (overrides [run] threads)");
   app.add_flag("-q,--quiet", o.quiet, "no progress");
@@ -34,6 +37,6 @@ int main(int argc, char** argv) {
     if (scene_path.empty())
       fail("command line", "no scene file (solver SCENE.toml -o run.h5; --help)");
     o.command_line = command_line(argc, argv);
-    return solver::run_scene(solver::read_scene(scene_path), o);
+    return solver::run_scene(solver::read_scene(scene_path, overrides), o);
   });
 }

@@ -11,7 +11,7 @@ namespace interlock::solver {
 namespace {
 
 constexpr std::uint64_t kMagic = 0x4b43504b4c544e49ull; // "INTLKPCK"
-constexpr std::uint32_t kVersion = 1;
+constexpr std::uint32_t kVersion = 2; // 2: contact table, wall activity, stages, report
 
 struct Out {
   std::ofstream& f;
@@ -96,7 +96,25 @@ template <class IO, class W> void wall(IO& io, W& w) {
   io.pod(w.point), io.pod(w.normal), io.pod(w.u), io.pod(w.v), io.pod(w.half_u), io.pod(w.half_v);
   io.pod(w.velocity), io.pod(w.material), io.pod(w.servo), io.pod(w.servo_target);
   io.pod(w.servo_area), io.pod(w.servo_gain), io.pod(w.servo_max_speed), io.pod(w.force);
+  io.pod(w.active), io.pod(w.point0);
   io.vec(w.cand), io.vec(w.fs), io.vec(w.mr), io.vec(w.cand_id);
+}
+
+template <class IO, class R> void progress(IO& io, R& r) {
+  io.pod(r.step), io.pod(r.frames), io.pod(r.next_frame), io.pod(r.next_series), io.pod(r.next_checkpoint);
+  io.pod(r.stage), io.pod(r.stage_entered), io.pod(r.stage_t0);
+  std::uint64_t n = r.series_names.size();
+  io.pod(n);
+  r.series_names.resize(n);
+  for (auto& s : r.series_names)
+    io.str(s);
+  io.vec(r.series);
+  io.vec(r.frame_times);
+  n = r.report.size();
+  io.pod(n);
+  r.report.resize(n);
+  for (auto& [k, v] : r.report)
+    io.str(k), io.pod(v);
 }
 
 template <class IO, class C> void clump(IO& io, C& c) {
@@ -127,11 +145,9 @@ void save_checkpoint(const std::string& path, const Engine& e, const RunProgress
       clump(o, c);
     o.pod(e.gravity), o.pod(e.dt), o.pod(e.alpha), o.pod(e.time), o.pod(e.steps), o.pod(e.threads);
     o.pod(e.sort), o.pod(e.bonds_broken);
-    o.pod(r.step), o.pod(r.frames), o.pod(r.next_frame), o.pod(r.next_series), o.pod(r.next_checkpoint);
-    o.pod(static_cast<std::uint64_t>(r.series_names.size()));
-    for (const auto& s : r.series_names)
-      o.str(s);
-    o.vec(r.series);
+    o.pod(e.table.n);
+    o.vec(e.table.p);
+    progress(o, const_cast<RunProgress&>(r));
     if (!f)
       fail(path, "checkpoint write failed");
   }
@@ -168,12 +184,9 @@ void load_checkpoint(const std::string& path, Engine& e, RunProgress& r, const s
     clump(i, c);
   i.pod(e.gravity), i.pod(e.dt), i.pod(e.alpha), i.pod(e.time), i.pod(e.steps), i.pod(e.threads);
   i.pod(e.sort), i.pod(e.bonds_broken);
-  i.pod(r.step), i.pod(r.frames), i.pod(r.next_frame), i.pod(r.next_series), i.pod(r.next_checkpoint);
-  i.pod(n);
-  r.series_names.resize(n);
-  for (auto& s : r.series_names)
-    i.str(s);
-  i.vec(r.series);
+  i.pod(e.table.n);
+  i.vec(e.table.p);
+  progress(i, r);
   e.after_load();
 }
 

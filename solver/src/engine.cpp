@@ -4,6 +4,8 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdio>
+#include <cstdlib>
 
 namespace interlock::solver {
 
@@ -77,7 +79,12 @@ double Engine::critical_dt(double safety) const {
 }
 
 void Engine::step() {
-  if (nl.stale(p, threads) || bonds_seen_ != bonds.size())
+  bool walls_moved = false;
+  for (const auto& w : walls) {
+    const V4 d = w.point - w.point0;
+    walls_moved |= dot(d, d) > 0.25 * nl.skin * nl.skin;
+  }
+  if (walls_moved || nl.stale(p, threads) || bonds_seen_ != bonds.size())
     rebuild();
   std::fill(p.force.begin(), p.force.end(), V4{});
   std::fill(p.torque.begin(), p.torque.end(), V4{});
@@ -115,6 +122,38 @@ size_t Engine::sphere_contacts() const {
   for (const auto& h : nl.fs)
     c += h.w != 0;
   return c;
+}
+
+double Engine::unbalanced_force_ratio() const {
+  // Bodies without contact (rattlers) are left out of the means; if more than a tenth of the
+  // bodies touch nothing while pushed (still falling), the state is not an equilibrium: 1.
+  double net = 0, con = 0;
+  size_t bodies = 0, loose = 0;
+  auto body = [&](const V4& f_net, double f_con) {
+    ++bodies;
+    if (f_con > 0) {
+      net += norm(f_net);
+      con += f_con;
+    } else if (norm(f_net) > 0) {
+      ++loose;
+    }
+  };
+  for (size_t i = 0; i < p.size(); ++i)
+    if (p.vel[i].w != 0)
+      body(p.force[i] + p.fext[i] + (1.0 / p.vel[i].w) * gravity, norm(p.force[i]));
+  for (const auto& c : clumps) { // a clump is one body: its net force against its members' contacts
+    V4 f = c.mass * gravity;
+    double fc = 0;
+    for (int id : c.member_id) {
+      const int i = p.index_of[id];
+      f = f + p.force[i] + p.fext[i];
+      fc += norm(p.force[i]);
+    }
+    body(f, fc);
+  }
+  if (loose * 10 > bodies || (con == 0 && loose > 0))
+    return 1;
+  return con > 0 ? net / con : 0;
 }
 
 double Engine::kinetic_energy() const {

@@ -287,13 +287,15 @@ void build_wall_candidates(const Particles& p, std::vector<Wall>& walls, double 
     w.fs.clear();
     w.mr.clear();
     w.cand_id.clear();
-    for (size_t i = 0; i < p.size(); ++i) {
+    w.point0 = w.point;
+    for (size_t i = 0; w.active && i < p.size(); ++i) {
       const V4& x = p.pos[i];
       double gap;
       if (w.finite()) {
         gap = norm(x - w.closest(x)) - x.w;
       } else {
-        gap = dot(x - w.point, w.normal) - x.w;
+        const double dn = dot(x - w.point, w.normal);
+        gap = dn > -skin ? dn - x.w : 1e300; // behind the sheet: never a candidate
       }
       if (gap < skin) {
         w.cand.push_back(static_cast<std::int32_t>(i));

@@ -17,6 +17,7 @@
 #include <fmt/format.h>
 #include <fstream>
 #include <iostream>
+#include <optional>
 
 namespace interlock::solver {
 namespace {
@@ -24,7 +25,7 @@ namespace {
 namespace fs = std::filesystem;
 
 std::vector<std::string> series_names(const Setup& st) {
-  std::vector<std::string> n = {"time [s]", "kinetic_energy [J]", "unbalanced_force_ratio [-]",
+  std::vector<std::string> n = {"time [s]", "stage [-]", "kinetic_energy [J]", "unbalanced_force_ratio [-]",
                                 "contacts [-]", "bonds_broken [-]"};
   for (const auto& w : st.engine.walls)
     for (const char* q : {"fx [N]", "fy [N]", "fz [N]", "x [m]", "y [m]", "z [m]", "normal_stress [Pa]"})
@@ -32,25 +33,13 @@ std::vector<std::string> series_names(const Setup& st) {
   for (const auto& g : st.grids)
     for (const char* q : {"clamp_fx [N]", "clamp_fy [N]", "clamp_fz [N]", "clamp_dx [m]"})
       n.push_back("grid." + g.name + "." + q);
+  n.insert(n.end(), st.extra_series.begin(), st.extra_series.end());
   return n;
 }
 
-std::vector<double> series_row(const Setup& st, const std::vector<V4>& clamp0) {
+std::vector<double> series_row(const Setup& st, int stage) {
   const Engine& e = st.engine;
-  std::vector<double> r = {e.time, e.kinetic_energy()};
-  // Unbalanced force ratio: mean |net force| over mean |contact force| of the free spheres.
-  double net = 0, con = 0;
-  size_t n = 0;
-  for (size_t i = 0; i < e.p.size(); ++i) {
-    if (e.p.vel[i].w == 0)
-      continue;
-    const double m = 1.0 / e.p.vel[i].w;
-    const V4 f = e.p.force[i] + e.p.fext[i] + m * e.gravity;
-    net += norm(f);
-    con += norm(e.p.force[i]);
-    ++n;
-  }
-  r.push_back(con > 0 ? net / con : 0);
+  std::vector<double> r = {e.time, static_cast<double>(stage), e.kinetic_energy(), e.unbalanced_force_ratio()};
   r.push_back(static_cast<double>(e.sphere_contacts()));
   r.push_back(e.bonds_broken);
   for (const auto& w : e.walls) {
@@ -63,15 +52,17 @@ std::vector<double> series_row(const Setup& st, const std::vector<V4>& clamp0) {
     double dx = 0;
     int nc = 0;
     const auto& gr = st.grids[g];
-    for (size_t k = 0; k < gr.spec.spheres.size(); ++k)
+    for (size_t k = 0; gr.first_id >= 0 && k < gr.spec.spheres.size(); ++k)
       if (gr.spec.spheres.tag[k].clamp) {
         const int i = e.p.index_of[gr.first_id + static_cast<int>(k)];
         sub(f, e.p.force[i]); // the clamp holds the spheres: its force is minus theirs
-        dx += e.p.pos[i].x - clamp0[g].x;
+        dx += e.p.pos[i].x - (gr.spec.spheres.pos[k][0] + gr.offset.x);
         ++nc;
       }
-    r.insert(r.end(), {f.x, f.y, f.z, nc ? dx / nc - 0 : 0.0});
+    r.insert(r.end(), {f.x, f.y, f.z, nc ? dx / nc : 0.0});
   }
+  if (st.extra_row)
+    st.extra_row(st, r);
   return r;
 }
 
@@ -166,13 +157,44 @@ void write_static(H5File& f, const Setup& st, const Scene& sc, const std::string
     mats += (mats.empty() ? "" : "\n") + m;
   f.group("/materials");
   f.attr("/materials", "names", mats);
-  f.attr("/", "dt", st.engine.dt);
   f.attr("/", "density_scaling", st.density_scaling);
+  f.attr("/", "protocol", st.protocol);
+}
+
+// What is known only at the end: the grids' places in the run, the stages' figures.
+void write_final(H5File& f, const Setup& st) {
+  f.attr("/", "dt", st.engine.dt);
   for (const auto& g : st.grids) {
+    if (g.first_id < 0)
+      continue;
     // The specimen's tags travel with the run: sphere k of the grid is run id first_id + k.
     write_grid_tags(f, g.name, g.first_id, g.spec.spheres.tag, g.spec.junctions, g.spec.ribs);
     f.attr("/grids/" + g.name, "source", g.file);
     f.attr("/grids/" + g.name, "source_command_line", g.spec.provenance.command_line);
+  }
+  f.remove("/report");
+  f.group("/report");
+  std::string names;
+  std::vector<double> values;
+  for (const auto& [k, v] : st.report) {
+    names += (names.empty() ? "" : "\n") + k;
+    values.push_back(v);
+  }
+  f.attr("/report", "names", names);
+  if (!values.empty())
+    f.write("/report/values", values, 1);
+}
+
+// Re-derives what the setup keeps outside the engine after a checkpoint is read.
+void after_resume(Setup& st) {
+  for (auto& g : st.grids) {
+    const double id = report_get(st.report, "grid." + g.name + ".first_id [-]");
+    if (std::isfinite(id)) {
+      g.first_id = static_cast<int>(id);
+      g.offset = {report_get(st.report, "grid." + g.name + ".offset_x [m]"),
+                  report_get(st.report, "grid." + g.name + ".offset_y [m]"),
+                  report_get(st.report, "grid." + g.name + ".offset_z [m]"), 0};
+    }
   }
 }
 
@@ -187,21 +209,12 @@ int run_scene(const Scene& sc, const RunOptions& o) {
     e.threads = o.threads;
   RunProgress rp;
   rp.series_names = series_names(st);
-  std::vector<V4> clamp0;
-  for (const auto& g : st.grids) {
-    V4 c{};
-    int n = 0;
-    for (size_t k = 0; k < g.spec.spheres.size(); ++k)
-      if (g.spec.spheres.tag[k].clamp) {
-        c = c + e.p.pos[e.p.index_of[g.first_id + static_cast<int>(k)]];
-        ++n;
-      }
-    clamp0.push_back(n ? (1.0 / n) * c : c);
-  }
   if (o.resume) {
     if (!fs::exists(partial))
       fail(partial, "nothing to resume: no partial run file");
     load_checkpoint(ckpt, e, rp, sc.text);
+    st.report = rp.report;
+    after_resume(st);
     if (o.threads > 0)
       e.threads = o.threads;
   } else {
@@ -209,70 +222,111 @@ int run_scene(const Scene& sc, const RunOptions& o) {
     H5File f = H5File::create(partial);
     write_static(f, st, sc, o.command_line);
   }
-  const long total = static_cast<long>(std::ceil(st.duration / e.dt - 1e-9));
-  const long series_every = st.series_dt > 0 ? std::max(1L, std::lround(st.series_dt / e.dt)) : 100;
-  const long frame_every = st.frame_dt > 0 ? std::max(1L, std::lround(st.frame_dt / e.dt)) : total;
-  const long ckpt_every = st.checkpoint_dt > 0 ? std::max(1L, std::lround(st.checkpoint_dt / e.dt)) : 0;
-  std::vector<double> frame_times;
   if (!o.vtk_dir.empty())
     fs::create_directories(o.vtk_dir);
-  {
-    H5File f = H5File::open_rw(partial);
-    // A resumed run rewrites whatever was written after its checkpoint.
-    for (long k = rp.frames;; ++k) {
-      const std::string g = frame_group(k);
-      if (!f.exists(g))
+  const double eps = 1e-9;
+  std::optional<H5File> file;
+  file.emplace(H5File::open_rw(partial));
+  H5File& f = *file;
+  // A resumed run rewrites whatever was written after its checkpoint.
+  for (long k = rp.frames;; ++k) {
+    const std::string g = frame_group(k);
+    if (!f.exists(g))
+      break;
+    f.remove(g);
+  }
+  auto frame = [&] {
+    write_frame(f, e, rp.frames);
+    if (!o.vtk_dir.empty())
+      write_vtk_frame(o.vtk_dir, e, rp.frames);
+    ++rp.frames;
+    rp.frame_times.push_back(e.time);
+  };
+  auto row = [&] {
+    const auto r = series_row(st, rp.stage);
+    rp.series.insert(rp.series.end(), r.begin(), r.end());
+  };
+  const auto t0 = std::chrono::steady_clock::now();
+  auto last = t0;
+  const long first_step = rp.step;
+  const int nstages = static_cast<int>(st.stages.size());
+  while (rp.stage < nstages) {
+    Stage& s = st.stages[rp.stage];
+    if (!rp.stage_entered) {
+      if (s.enter)
+        s.enter(st);
+      rp.stage_t0 = e.time;
+      rp.stage_entered = true;
+      if (rp.step == 0 && rp.frames == 0)
+        frame();
+      if (!o.quiet && nstages > 1)
+        std::cerr << fmt::format("solver: stage {}/{} '{}' ({} spheres, dt {:.3g} s, up to {:.4g} s)\n",
+                                 rp.stage + 1, nstages, s.name, e.p.size(), e.dt, s.max_duration);
+    }
+    long in_stage = 0;
+    for (;;) {
+      const double t = e.time - rp.stage_t0;
+      if (t >= s.max_duration - eps * e.dt)
         break;
-      f.remove(g);
-    }
-    if (rp.step == 0 && rp.frames == 0) {
-      write_frame(f, e, rp.frames++);
-      if (!o.vtk_dir.empty())
-        write_vtk_frame(o.vtk_dir, e, 0);
-    }
-    const auto t0 = std::chrono::steady_clock::now();
-    auto last = t0;
-    const long first_step = rp.step;
-    while (rp.step < total) {
+      if (s.done && t >= s.min_duration && ++in_stage % 50 == 0 && s.done(st))
+        break;
+      if (s.control)
+        s.control(st, t);
       e.step();
       ++rp.step;
-      if (rp.step % series_every == 0 || rp.step == total) {
-        const auto row = series_row(st, clamp0);
-        rp.series.insert(rp.series.end(), row.begin(), row.end());
+      if (st.series_dt > 0 ? e.time >= rp.next_series - eps * e.dt : rp.step % 100 == 0) {
+        row();
+        rp.next_series = e.time + st.series_dt;
       }
-      if (rp.step % frame_every == 0 || rp.step == total) {
-        write_frame(f, e, rp.frames);
-        if (!o.vtk_dir.empty())
-          write_vtk_frame(o.vtk_dir, e, rp.frames);
-        ++rp.frames;
+      if (st.frame_dt > 0 && e.time >= rp.next_frame + st.frame_dt - eps * e.dt) {
+        frame();
+        rp.next_frame = e.time;
       }
-      if (ckpt_every > 0 && rp.step % ckpt_every == 0 && rp.step < total) {
+      if (st.checkpoint_dt > 0 && e.time >= rp.next_checkpoint + st.checkpoint_dt - eps * e.dt) {
+        rp.next_checkpoint = e.time;
         write_series(f, rp);
+        rp.report = st.report;
         save_checkpoint(ckpt, e, rp, sc.text);
       }
       const auto now = std::chrono::steady_clock::now();
       if (!o.quiet && std::chrono::duration<double>(now - last).count() > 2.0) {
         last = now;
         const double el = std::chrono::duration<double>(now - t0).count();
-        const double rate = (rp.step - first_step) / el;
-        std::cerr << fmt::format("solver: step {}/{} ({:.0f} %), t = {:.4g} s, {:.0f} steps/s, ETA {:.0f} s\n",
-                                 rp.step, total, 100.0 * rp.step / total, e.time, rate,
-                                 (total - rp.step) / rate);
+        const double rate = (rp.step - first_step) / el, ts = e.time - rp.stage_t0;
+        std::cerr << fmt::format("solver: {}step {}, t = {:.4g} s ({:.4g} of up to {:.4g} s in '{}'), "
+                                 "{:.0f} steps/s, stage ETA {:.0f} s, unbalanced force ratio {:.3g}\n",
+                                 nstages > 1 ? fmt::format("stage {}/{}, ", rp.stage + 1, nstages) : "",
+                                 rp.step, e.time, ts, s.max_duration, s.name, rate,
+                                 (s.max_duration - ts) / e.dt / rate, e.unbalanced_force_ratio());
       }
       if (o.stop_after_steps >= 0 && rp.step - first_step >= o.stop_after_steps)
         return 3; // as if killed: the partial file and the checkpoint stay
     }
-    write_series(f, rp);
+    if (s.leave)
+      s.leave(st);
+    if (!o.quiet && nstages > 1) {
+      std::string figs;
+      for (const auto& [k, v] : st.report)
+        if (k.rfind(s.name + ".", 0) == 0)
+          figs += fmt::format(" {} = {:.4g};", k.substr(s.name.size() + 1), v);
+        else if (s.name == "normal.load" && k.rfind("specimen.", 0) == 0)
+          figs += fmt::format(" {} = {:.4g};", k, v);
+      std::cerr << fmt::format("solver: stage '{}' ended at t = {:.4g} s:{}\n", s.name, e.time, figs);
+    }
+    row();
+    frame(); // every stage ends with a frame
+    ++rp.stage;
+    rp.stage_entered = false;
   }
-  if (!o.vtk_dir.empty()) {
-    for (long k = 0; k < rp.frames; ++k)
-      frame_times.push_back(k == 0 ? 0.0 : std::min(st.duration, k * frame_every * e.dt));
-    write_pvd(o.vtk_dir, frame_times);
-  }
+  write_series(f, rp);
+  write_final(f, st);
+  file.reset();
+  if (!o.vtk_dir.empty())
+    write_pvd(o.vtk_dir, rp.frame_times);
   fs::rename(partial, o.output);
   std::remove(ckpt.c_str());
   if (!o.quiet)
-    std::cerr << fmt::format("solver: {} steps of {:.3g} s, {} frames, wrote {}\n", rp.step, e.dt,
+    std::cerr << fmt::format("solver: {} steps, {} stages, {} frames, wrote {}\n", rp.step, nstages,
                              rp.frames, o.output);
   return 0;
 }

@@ -1,6 +1,7 @@
 #include "interlock/solver/scene.hpp"
 
 #include "interlock/core/error.hpp"
+#include "interlock/solver/protocols/protocol.hpp"
 
 #include <fstream>
 #include <limits>
@@ -14,6 +15,9 @@ constexpr double kInf = std::numeric_limits<double>::infinity();
 
 void declare_material(ParamSet& p) {
   p.real("density", "2650", Dim::Density, "kg/m3", 0, kInf, true, "solid density");
+  p.real("mass_scaling", "1", Dim::None, "", 0, kInf, true,
+         "multiplies the inertia of this material's spheres on top of [run] density_scaling, their "
+         "weight kept (light, stiff parts such as a grid in quasi-static runs; not for clumps)");
 }
 
 void declare_contact(ParamSet& p) {
@@ -156,6 +160,16 @@ Scene parse_scene(const std::string& text, const std::string& source) {
       sc.run.set_toml_text(subtable_text(*tbl), source + " [run]");
       continue;
     }
+    if (key == "protocol") {
+      const auto test = (*tbl)["test"].value<std::string>();
+      if (!test)
+        fail(source + " [protocol]", "test", "", "name the test, e.g. test = \"pullout\"");
+      sc.protocol = *test;
+      sc.protocol_params.text("test", "", "the test (a protocol name)");
+      find_protocol(sc.protocol, source).declare(sc.protocol_params);
+      sc.protocol_params.set_toml_text(subtable_text(*tbl), source + " [protocol]");
+      continue;
+    }
     const SectionKind* kind = nullptr;
     for (const auto& row : section_kinds())
       if (key == row.kind)
@@ -182,13 +196,40 @@ Scene parse_scene(const std::string& text, const std::string& source) {
   return sc;
 }
 
-Scene read_scene(const std::string& path) {
+void Scene::set(const std::string& assignment) {
+  const auto eq = assignment.find('=');
+  const auto dot = assignment.rfind('.', eq);
+  if (eq == std::string::npos || dot == std::string::npos || dot == 0)
+    fail("--set", "value", assignment, "expected SECTION.KEY=VALUE, e.g. protocol.normal_stress=25kPa");
+  const std::string section = assignment.substr(0, dot), key = assignment.substr(dot + 1, eq - dot - 1),
+                    value = assignment.substr(eq + 1);
+  ParamSet* target = nullptr;
+  if (section == "run")
+    target = &run;
+  else if (section == "protocol")
+    target = protocol.empty() ? nullptr : &protocol_params;
+  else
+    for (auto& s : sections)
+      if (s.kind + "." + s.name == section)
+        target = &s.params;
+  if (!target)
+    fail("--set", "section", section, "the scene has no such section");
+  if (!target->has(key))
+    fail("--set [" + section + "]", "key", key, "unknown key");
+  target->set(key, value, "--set " + section);
+  text += "\n# --set " + assignment + "\n";
+}
+
+Scene read_scene(const std::string& path, const std::vector<std::string>& overrides) {
   std::ifstream in(path);
   if (!in)
     fail(path, "cannot open scene file");
   std::stringstream ss;
   ss << in.rdbuf();
-  return parse_scene(ss.str(), path);
+  Scene sc = parse_scene(ss.str(), path);
+  for (const auto& o : overrides)
+    sc.set(o);
+  return sc;
 }
 
 std::string scene_reference_markdown() {
@@ -200,6 +241,15 @@ std::string scene_reference_markdown() {
     ParamSet p;
     k.declare(p);
     out += std::string("\n## [") + k.kind + ".NAME] — " + k.doc + "\n\n" + p.markdown();
+  }
+  out += "\n# Protocols\n\nA scene with a `[protocol]` section runs a laboratory test: `test` names it, and "
+         "the keys below set it up. The scene still declares the materials and contact laws "
+         "(and the `[grid.NAME]` the test loads); the protocol builds the walls and the specimen "
+         "in stages. See docs/protocols.md.\n";
+  for (const auto& pr : protocols()) {
+    ParamSet p;
+    pr.declare(p);
+    out += std::string("\n## [protocol] test = \"") + pr.name + "\" — " + pr.doc + "\n\n" + p.markdown();
   }
   return out;
 }

@@ -1,6 +1,8 @@
 #include "interlock/solver/setup.hpp"
 
 #include "interlock/solver/contact/registry.hpp"
+#include "interlock/solver/placement.hpp"
+#include "interlock/solver/protocols/protocol.hpp"
 
 #include "interlock/core/clumps.hpp"
 #include "interlock/core/error.hpp"
@@ -25,53 +27,72 @@ std::string where(const Scene& sc, const SceneSection& s) {
   return sc.path + " [" + s.kind + "." + s.name + "]";
 }
 
-// Rejection placement of bounding spheres in a box, with a cell hash against overlaps.
-class Placer {
-public:
-  Placer(const V4& lo, const V4& hi, double rmax, std::uint64_t seed)
-      : lo_(lo), hi_(hi), cell_(2 * rmax), rng_(seed) {}
-  bool place(double r, V4& out, int tries = 2000) {
-    std::uniform_real_distribution<double> ux(lo_.x + r, hi_.x - r), uy(lo_.y + r, hi_.y - r),
-        uz(lo_.z + r, hi_.z - r);
-    for (int t = 0; t < tries; ++t) {
-      const V4 c{ux(rng_), uy(rng_), uz(rng_), r};
-      if (free(c)) {
-        cells_[key(c)].push_back(c);
-        out = c;
-        return true;
-      }
-    }
-    return false;
-  }
-  std::mt19937_64& rng() { return rng_; }
-
-private:
-  long key(const V4& c) const { return key3(cx(c.x, lo_.x), cx(c.y, lo_.y), cx(c.z, lo_.z)); }
-  long cx(double v, double l) const { return static_cast<long>(std::floor((v - l) / cell_)); }
-  static long key3(long a, long b, long c) { return ((a + 1) << 42) | ((b + 1) << 21) | (c + 1); }
-  bool free(const V4& c) const {
-    const long a = cx(c.x, lo_.x), b = cx(c.y, lo_.y), d = cx(c.z, lo_.z);
-    for (long i = a - 1; i <= a + 1; ++i)
-      for (long j = b - 1; j <= b + 1; ++j)
-        for (long k = d - 1; k <= d + 1; ++k) {
-          auto it = cells_.find(key3(i, j, k));
-          if (it == cells_.end())
-            continue;
-          for (const auto& o : it->second) {
-            const V4 dd = o - c;
-            if (dot(dd, dd) < (o.w + c.w) * (o.w + c.w))
-              return false;
-          }
-        }
-    return true;
-  }
-  V4 lo_, hi_;
-  double cell_;
-  std::mt19937_64 rng_;
-  std::unordered_map<long, std::vector<V4>> cells_;
-};
-
 } // namespace
+
+double report_get(const Report& r, const std::string& key, double fallback) {
+  for (const auto& [k, v] : r)
+    if (k == key)
+      return v;
+  return fallback;
+}
+
+void report_set(Report& r, const std::string& key, double value) {
+  for (auto& [k, v] : r)
+    if (k == key) {
+      v = value;
+      return;
+    }
+  r.emplace_back(key, value);
+}
+
+int Setup::material_id(const std::string& name, const std::string& where) const {
+  for (size_t k = 0; k < materials.size(); ++k)
+    if (materials[k] == name)
+      return static_cast<int>(k);
+  fail(where, "material", name, "no [material." + name + "] section");
+}
+
+void Setup::retime(const std::string& stage) {
+  engine.rebuild();
+  engine.dt = dt_fixed > 0 ? dt_fixed : engine.critical_dt(dt_safety);
+  report_set(report, stage + ".dt [s]", engine.dt);
+}
+
+void Setup::scale_inertia(size_t first_sphere, size_t first_clump) {
+  const double f = density_scaling;
+  Particles& p = engine.p;
+  for (size_t i = first_sphere; i < p.size(); ++i) {
+    const double fm = p.body[i] < 0 ? mass_scaling[p.material[i]] : 1.0;
+    if (f * fm == 1)
+      continue;
+    const double m = p.vel[i].w > 0 ? f * fm / p.vel[i].w : 0; // scaled mass
+    p.vel[i].w /= f * fm;
+    p.omega[i].w /= f * fm;
+    p.inv_mass_c[i] /= f * fm;
+    // The engine's gravity acts on the scaled mass as g / f; keep this sphere's weight real.
+    if (fm != 1)
+      p.fext[i] = p.fext[i] + (m * (1.0 / fm - 1.0)) * engine.gravity;
+  }
+  for (size_t k = first_clump; k < engine.clumps.size(); ++k) {
+    auto& c = engine.clumps[k];
+    c.mass *= f;
+    c.inertia = f * c.inertia;
+  }
+}
+
+void Setup::insert_grid(size_t g, const V4& offset) {
+  GridRecord& gr = grids[g];
+  GridPlacement gp;
+  gp.offset = offset;
+  gp.material = material_id(gr.material, "[grid." + gr.name + "]");
+  const size_t n0 = engine.p.size();
+  gr.first_id = add_grid(engine, gr.spec, gp);
+  gr.offset = offset;
+  scale_inertia(n0, engine.clumps.size());
+  report_set(report, "grid." + gr.name + ".first_id [-]", gr.first_id);
+  for (int k = 0; k < 3; ++k)
+    report_set(report, "grid." + gr.name + ".offset_" + "xyz"[k] + " [m]", k == 0 ? offset.x : k == 1 ? offset.y : offset.z);
+}
 
 Setup build_setup(const Scene& sc) {
   Setup st;
@@ -81,7 +102,8 @@ Setup build_setup(const Scene& sc) {
   st.frame_dt = run.get_real("frame_interval");
   st.series_dt = run.get_real("series_interval");
   st.checkpoint_dt = run.get_real("checkpoint_interval");
-  e.gravity = v4(run.get_vec3("gravity"));
+  // Density scaling scales inertia, not weight: the body force per unit (scaled) mass is g / f.
+  e.gravity = (1.0 / run.get_real("density_scaling")) * v4(run.get_vec3("gravity"));
   e.alpha = run.get_real("local_damping");
   e.nl.skin = run.get_real("skin");
   e.threads = static_cast<int>(run.get_int("threads"));
@@ -94,6 +116,18 @@ Setup build_setup(const Scene& sc) {
     st.materials.push_back(s->name);
     density.push_back(s->params.get_real("density"));
   }
+  st.density = density;
+  for (const auto* s : sc.of("material")) {
+    st.mass_scaling.push_back(s->params.get_real("mass_scaling"));
+    if (st.mass_scaling.back() != 1)
+      for (const auto* c : sc.of("clumps"))
+        if (c->params.get_text("material") == s->name)
+          fail(where(sc, *s), "mass_scaling", s->params.value_text("mass_scaling"), "not for clump materials");
+  }
+  st.protocol = sc.protocol;
+  st.dt_fixed = run.get_real("dt");
+  st.dt_safety = run.get_real("dt_safety");
+  st.density_scaling = run.get_real("density_scaling");
   auto material = [&](const SceneSection& s) {
     const std::string m = s.params.get_text("material");
     auto it = mat.find(m);
@@ -232,8 +266,15 @@ Setup build_setup(const Scene& sc) {
     if (g.file.empty())
       fail(where(sc, *s), "file", "", "name the grid.h5 to load");
     g.spec = read_specimen(g.file);
+    g.material = s->params.get_text("material");
+    material(*s);
+    if (!sc.protocol.empty()) { // the protocol places it
+      st.grids.push_back(std::move(g));
+      continue;
+    }
     GridPlacement gp;
     gp.offset = v4(s->params.get_vec3("offset"));
+    g.offset = gp.offset;
     gp.material = material(*s);
     g.first_id = add_grid(e, g.spec, gp);
     const V4 cv = v4(s->params.get_vec3("clamp_velocity"));
@@ -255,25 +296,18 @@ Setup build_setup(const Scene& sc) {
     std::vector<double> bound;
     double rmax = 0;
     for (const auto& t : lib.templates) {
-      double b = 0;
-      for (const auto& q : t.spheres)
-        b = std::max(b, std::sqrt(q[0] * q[0] + q[1] * q[1] + q[2] * q[2]) + q[3]);
-      bound.push_back(b);
-      rmax = std::max(rmax, b);
+      bound.push_back(bounding_radius(t));
+      rmax = std::max(rmax, bound.back());
     }
     Placer pl(v4(s->params.get_vec3("region_lo")), v4(s->params.get_vec3("region_hi")), rmax,
               static_cast<std::uint64_t>(s->params.get_int("seed")));
-    std::normal_distribution<double> gq(0, 1);
     for (long k = 0; k < count; ++k) {
       const size_t ti = static_cast<size_t>(pl.rng()() % lib.templates.size());
       V4 c;
       if (!pl.place(bound[ti], c))
         fail(where(sc, *s), "count", std::to_string(count),
              fmt::format("only {} clumps fit in the box without overlap", k));
-      std::array<double, 4> q{gq(pl.rng()), gq(pl.rng()), gq(pl.rng()), gq(pl.rng())};
-      const double n = std::sqrt(q[0] * q[0] + q[1] * q[1] + q[2] * q[2] + q[3] * q[3]);
-      for (double& x : q)
-        x /= n;
+      const auto q = random_quaternion(pl.rng());
       add_clump(e.p, e.clumps, lib.templates[ti], density[m], {c.x, c.y, c.z, 0}, q, m);
     }
   }
@@ -315,24 +349,18 @@ Setup build_setup(const Scene& sc) {
       }
     }
   }
+  st.scale_inertia(0, 0);
+  if (!sc.protocol.empty()) {
+    find_protocol(sc.protocol, sc.path).build(st, sc);
+    return st;
+  }
   if (e.p.size() == 0)
     fail(sc.path, "the scene holds no spheres, clumps or grids");
-  // Density scaling: inertia only (masses and moments), so quasi-static runs take larger steps.
-  st.density_scaling = run.get_real("density_scaling");
-  if (st.density_scaling != 1) {
-    const double f = st.density_scaling;
-    for (size_t i = 0; i < e.p.size(); ++i) {
-      e.p.vel[i].w /= f;
-      e.p.omega[i].w /= f;
-      e.p.inv_mass_c[i] /= f;
-    }
-    for (auto& c : e.clumps) {
-      c.mass *= f;
-      c.inertia = f * c.inertia;
-    }
-  }
-  e.rebuild();
-  e.dt = run.get_real("dt") > 0 ? run.get_real("dt") : e.critical_dt(run.get_real("dt_safety"));
+  st.retime("run");
+  Stage run_stage;
+  run_stage.name = "run";
+  run_stage.max_duration = st.duration;
+  st.stages.push_back(run_stage);
   return st;
 }
 

@@ -23,8 +23,10 @@ bool Wall::touch(const V4& x, V4& n, double& ov) const {
     ov = x.w - dist;
     return true;
   }
+  // A plane is a thin sheet acting on its front side: a centre behind it is not touched (so
+  // planes can stand inside a specimen, as the protective walls around a grid do).
   const double dn = dot(x - point, normal);
-  if (dn >= x.w)
+  if (dn >= x.w || dn <= 0)
     return false;
   n = normal;
   ov = x.w - dn;

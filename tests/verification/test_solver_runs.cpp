@@ -1,6 +1,7 @@
 // The solver from its command line: scene validation (one line, non-zero exit, no run.h5), the
 // servo holding a target stress on a packing, a killed run resumed bit for bit, determinism.
 #include "../unit/cli_helpers.hpp"
+#include "run_helpers.hpp"
 #include "interlock/core/h5.hpp"
 #include "interlock/core/specimen_io.hpp"
 #include "interlock/gridgen/generate.hpp"
@@ -79,38 +80,10 @@ std::string scene(const std::string& name, const std::string& duration, int thre
   return p.string();
 }
 
-std::vector<double> last_positions(const std::string& run) {
-  const auto f = interlock::H5File::open(run);
-  std::string last;
-  for (int k = 0; k < 1000; ++k) {
-    const std::string g = "/frames/" + std::string(6 - std::to_string(k).size(), '0') + std::to_string(k);
-    if (!f.exists(g))
-      break;
-    last = g;
-  }
-  return f.read_f64(last + "/spheres/position");
-}
-
-std::vector<double> column(const std::string& run, const std::string& name) {
-  const auto f = interlock::H5File::open(run);
-  size_t cols = 0;
-  const auto v = f.read_f64("/series/values", &cols);
-  std::istringstream names(f.attr_text("/series", "names"));
-  std::string line;
-  size_t c = 0;
-  while (std::getline(names, line) && line != name)
-    ++c;
-  REQUIRE(c < cols);
-  std::vector<double> out;
-  for (size_t r = 0; r < v.size() / cols; ++r)
-    out.push_back(v[r * cols + c]);
-  return out;
-}
-
 } // namespace
 
 TEST_CASE("the servo holds the target stress on a settled packing", "[verification][solver]") {
-  const auto sc = scene("servo.toml", "0.5 s", 1);
+  const auto sc = scene("servo.toml", "0.8 s", 1);
   const auto out = (cli_dir() / "servo.h5").string();
   const Run r = solver(sc + " -q -o " + out);
   INFO(r.err);

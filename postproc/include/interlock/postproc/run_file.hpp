@@ -41,6 +41,9 @@ public:
   std::vector<std::string> material_names() const;
   std::vector<GridTags> grids() const;  // empty when the run has no grid
   GridTags grid(const std::string& name) const; // "" = the only one; throws if absent
+  // The figures the run's stages measured (/report: achieved density, peak force, ...); empty
+  // for runs without one.
+  std::vector<std::pair<std::string, double>> report() const;
 
 private:
   std::string path_;

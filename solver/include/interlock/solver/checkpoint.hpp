@@ -6,6 +6,7 @@
 
 #include <iosfwd>
 #include <string>
+#include <utility>
 #include <vector>
 
 namespace interlock::solver {
@@ -15,7 +16,12 @@ struct RunProgress {
   long frames = 0;         // frames written
   std::vector<std::string> series_names;
   std::vector<double> series; // rows x names, flattened
-  double next_frame = 0, next_series = 0, next_checkpoint = 0;
+  double next_frame = 0, next_series = 0, next_checkpoint = 0; // simulated times
+  int stage = 0;             // current stage
+  bool stage_entered = false; // its entry actions are done
+  double stage_t0 = 0;       // simulated time at its start
+  std::vector<std::pair<std::string, double>> report;
+  std::vector<double> frame_times; // figures the stages measured (run.h5 /report)
 };
 
 void save_checkpoint(const std::string& path, const Engine& e, const RunProgress& r,

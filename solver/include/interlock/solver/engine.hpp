@@ -35,6 +35,9 @@ struct Engine {
   double critical_dt(double safety = 0.5) const;
   size_t sphere_contacts() const; // pairs in contact at the last force evaluation
   double kinetic_energy() const;
+  // Mean |net force| over mean |contact force| of the free spheres and clumps (1 when nothing
+  // touches but something is pushed, as in free fall; 0 when nothing is pushed at all).
+  double unbalanced_force_ratio() const;
   void after_load() { refresh_bonded(); } // derived state after a checkpoint is read
 
 private:

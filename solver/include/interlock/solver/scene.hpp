@@ -19,7 +19,12 @@ struct SceneSection {
 struct Scene {
   std::string path, text;
   ParamSet run;
+  std::string protocol;     // [protocol] test = "..." ("" when the scene has none)
+  ParamSet protocol_params; // that protocol's keys
   std::vector<SceneSection> sections;
+  // KEY=VALUE overrides from the command line: "run.dt=1e-6", "protocol.normal_stress=25 kPa",
+  // "contact.agg.mu=0.6". Appended to the scene text (provenance, checkpoint identity).
+  void set(const std::string& assignment);
   std::vector<const SceneSection*> of(const std::string& kind) const;
 };
 
@@ -31,7 +36,7 @@ struct SectionKind {
 const std::vector<SectionKind>& section_kinds(); // the registry: one row per kind
 void declare_run(ParamSet& p);
 
-Scene read_scene(const std::string& path);
+Scene read_scene(const std::string& path, const std::vector<std::string>& overrides = {});
 Scene parse_scene(const std::string& text, const std::string& source);
 std::string scene_reference_markdown();
 

@@ -14,12 +14,14 @@ namespace interlock::solver {
 struct Wall {
   std::string name;
   V4 point;                  // a point of the plane; the rectangle's centre
-  V4 normal{0, 0, 1, 0};     // unit, towards the spheres it holds (planes are one-sided)
+  V4 normal{0, 0, 1, 0};     // unit, towards the spheres it holds (planes act on their front side only)
   V4 u{1, 0, 0, 0}, v{0, 1, 0, 0}; // in-plane axes of a rectangle
   double half_u = std::numeric_limits<double>::infinity();
   double half_v = std::numeric_limits<double>::infinity();
   V4 velocity;               // m/s
   int material = 0;
+  bool active = true;        // inactive walls touch nothing (protective walls after removal)
+  V4 point0;                 // position at the last candidate build (staleness)
   // Servo: moves along `normal` so that the spheres' normal stress on it approaches `target`.
   bool servo = false;
   double servo_target = 0;   // Pa

@@ -1,0 +1,31 @@
+#pragma once
+// Laboratory tests as protocols: a scene's [protocol] section names one (`test = "pullout"`)
+// and sets its keys; the protocol builds the specimen and the loading in stages (fill, deposit,
+// compact, place the grid, load) and logs the quantities the test reports. One registry row
+// and one source file per protocol; the keys are declared once (docs/scene.md).
+#include "interlock/core/params.hpp"
+#include "interlock/solver/setup.hpp"
+
+#include <string>
+#include <vector>
+
+namespace interlock::solver {
+
+struct Protocol {
+  const char* name;
+  void (*declare)(ParamSet&);
+  const char* doc;
+  void (*build)(Setup&, const Scene&); // walls, stages, series; bodies come in its stages
+};
+
+const std::vector<Protocol>& protocols();
+// Throws Error naming `where` and the known protocols when `name` is not one.
+const Protocol& find_protocol(const std::string& name, const std::string& where);
+
+// The protocols (one source file each, src/protocols/).
+void declare_rib_tension(ParamSet&);
+void build_rib_tension(Setup&, const Scene&);
+void declare_pullout(ParamSet&);
+void build_pullout(Setup&, const Scene&);
+
+} // namespace interlock::solver

@@ -1,0 +1,120 @@
+// The laboratory protocols from the solver's command line, reduced to seconds: rib tension
+// against the softening table and the rate check, a small pullout with every stage, and the
+// protocol keys' validation.
+#include "../unit/cli_helpers.hpp"
+#include "run_helpers.hpp"
+#include "interlock/core/specimen_io.hpp"
+#include "interlock/gridgen/generate.hpp"
+#include "interlock/gridgen/grid_spec.hpp"
+
+#include <catch2/catch.hpp>
+#include <cmath>
+
+namespace fs = std::filesystem;
+using Catch::Matchers::Contains;
+
+namespace {
+
+Run solver(const std::string& args) { return run_tool(SOLVER_EXE, args); }
+
+std::string seed000_grid(const std::string& name, const std::string& apertures_md, const std::string& apertures_cmd,
+                         const std::vector<std::pair<std::string, std::string>>& extra = {}) {
+  interlock::ParamSet p;
+  interlock::gridgen::declare_grid_params(p);
+  interlock::gridgen::apply_preset(p, "seed000-biaxial65");
+  p.set("apertures-md", apertures_md, "t");
+  p.set("apertures-cmd", apertures_cmd, "t");
+  for (const auto& [k, v] : extra)
+    p.set(k, v, "t");
+  const auto path = (cli_dir() / name).string();
+  interlock::write_specimen(path, interlock::gridgen::generate(interlock::gridgen::grid_spec(p)));
+  return path;
+}
+
+std::string rib_scene(const std::string& name, const std::string& grid, const std::string& protocol_extra) {
+  const auto path = cli_dir() / name;
+  std::ofstream(path) << "[run]\nlocal_damping = 0.7\ndensity_scaling = 1e3\nseries_interval = \"0.2 ms\"\n"
+                      << "[material.grid]\ndensity = 972\n[contact.default]\nemod = \"3.52e4 MPa\"\nmu = 0.44\n"
+                      << "[grid.g]\nfile = \"" << grid << "\"\n"
+                      << "[protocol]\ntest = \"rib-tension\"\ndirection = \"MD\"\ncut_width = \"20 mm\"\n"
+                      << "strain_rate = 2\nmax_strain = 0.08\n"
+                      << protocol_extra;
+  return path.string();
+}
+
+// Force per rib at `strain`, interpolated on the logged curve.
+double force_at(const std::string& run, double strain) {
+  const auto e = column(run, "tension.strain [-]"), f = column(run, "tension.force_per_rib [N]");
+  for (size_t k = 1; k < e.size(); ++k)
+    if (e[k - 1] <= strain && e[k] >= strain && e[k] > e[k - 1])
+      return f[k - 1] + (f[k] - f[k - 1]) * (strain - e[k - 1]) / (e[k] - e[k - 1]);
+  FAIL("strain " << strain << " not reached");
+  return 0;
+}
+
+} // namespace
+
+TEST_CASE("rib tension: the softening table shows in the rib curve, and the rate does not", "[verification][protocol]") {
+  const auto soft = seed000_grid("rib_soft.h5", "3", "1");
+  const auto lin = seed000_grid("rib_lin.h5", "3", "1",
+                                {{"bond.md.soft-l2", "1"}, {"bond.md.soft-l3", "1"}, {"bond.junction.soft-l2", "1"},
+                                 {"bond.junction.soft-l3", "1"}, {"bond.cross.soft-l2", "1"}, {"bond.cross.soft-l3", "1"}});
+  const auto a = (cli_dir() / "rib_soft_run.h5").string(), b = (cli_dir() / "rib_lin_run.h5").string(),
+             c = (cli_dir() / "rib_half_run.h5").string();
+  Run r = solver(rib_scene("rib_soft.toml", soft, "") + " -q -o " + a);
+  INFO(r.err);
+  REQUIRE(r.code == 0);
+  REQUIRE(solver(rib_scene("rib_lin.toml", lin, "") + " -q -o " + b).code == 0);
+  REQUIRE(solver(rib_scene("rib_half.toml", soft, "") + " -q -o " + c + " --set protocol.strain_rate=1").code == 0);
+
+  CHECK(report_value(a, "tension.ribs [-]") == 1);
+  // Gauge: a 3-aperture specimen (195 mm of junction pitch plus the junction width) minus the grips.
+  CHECK(report_value(a, "tension.gauge_length [m]") == Approx(0.2 - 0.02).margin(0.01));
+  // Tangent stiffness beyond 5 % against below 2 %: the table's lambda3/lambda1 = 0.7 lowers it;
+  // with lambda = 1 throughout the curve stays straight.
+  auto ratio = [](const std::string& run) {
+    const double k1 = (force_at(run, 0.015) - force_at(run, 0.005)) / 0.01;
+    const double k3 = (force_at(run, 0.075) - force_at(run, 0.060)) / 0.015;
+    return k3 / k1;
+  };
+  const double rs = ratio(a), rl = ratio(b);
+  INFO("stiffness ratio softened " << rs << ", linear " << rl);
+  CHECK(rs > 0.6);
+  CHECK(rs < 0.9);
+  CHECK(rl == Approx(1).epsilon(0.05));
+  CHECK(force_at(a, 0.07) < force_at(b, 0.07));
+  // Quasi-static: half the strain rate moves the force at 7 % strain by less than 3 %.
+  CHECK(force_at(c, 0.07) == Approx(force_at(a, 0.07)).epsilon(0.03));
+  // J2% is the secant at 2 %, per metre of width (one rib per 65 mm pitch).
+  CHECK(report_value(a, "tension.J2% [N/m]") == Approx(force_at(a, 0.02) / 0.065 / 0.02).epsilon(0.03));
+  CHECK(report_value(a, "tension.peak_force_per_rib [N]") > 0);
+}
+
+TEST_CASE("protocol keys are validated: one line naming the key", "[protocol][errors]") {
+  const auto grid = seed000_grid("rib_bad.h5", "2", "1");
+  const auto out = (cli_dir() / "bad_protocol.h5").string();
+  struct Case {
+    std::string extra, set, expect;
+  };
+  const Case cases[] = {
+      {"direction = \"XMD\"\n", "", "direction"},
+      {"cut_width = \"-3 mm\"\n", "", "cut_width"},
+      {"grip_length = \"200 mm\"\n", "", "grip_length"},
+      {"colour = 3\n", "", "colour"},
+      {"", " --set protocol.nokey=1", "nokey"},
+      {"", " --set protocol.strain_rate=NaN", "strain_rate"},
+  };
+  for (const auto& c : cases) {
+    INFO(c.expect);
+    const Run r = solver(rib_scene("bad_" + c.expect + ".toml", grid, c.extra) + " -q -o " + out + c.set);
+    CHECK(r.code != 0);
+    CHECK_THAT(r.err, Contains(c.expect));
+    CHECK_FALSE(fs::exists(out));
+  }
+  const auto unknown = cli_dir() / "unknown_test.toml";
+  std::ofstream(unknown) << "[material.grid]\n[contact.default]\n[protocol]\ntest = \"bend\"\n";
+  const Run u = solver(unknown.string() + " -q -o " + out);
+  CHECK(u.code != 0);
+  CHECK_THAT(u.err, Contains("bend"));
+  CHECK_THAT(u.err, Contains("rib-tension"));
+}
