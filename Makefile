@@ -15,12 +15,18 @@ DEB_PKGS = build-essential cmake pkg-config \
 SUDO := $(shell [ "$$(id -u)" = 0 ] || echo sudo)
 STAMP := $(BUILD)/.deps-ok
 
-.PHONY: deps configure build test demo bench clean rib-tension
+.PHONY: deps configure build test demo bench clean rib-tension pullout
 
 # Laboratory tests (docs/protocols.md). SIZE=small (default, minutes) or paper (seed dimensions).
 SIZE      ?= small
 GRID      ?= seed000-biaxial65
 DIRECTION ?= MD CMD
+STRESSES  ?= 12.5 25 50
+PULL_SIZE_small = examples/03-pullout/scene.toml
+PULL_SIZE_paper = examples/03-pullout/scene.toml --set protocol.length=300mm --set protocol.width=300mm \
+  --set protocol.height=400mm --set protocol.d50=16.8mm --set protocol.cu=1.5 --set protocol.pull_distance=45mm
+PULL_APERTURES_small = 2x2
+PULL_APERTURES_paper = 4x4
 RIB_SIZE_small = --set run.density_scaling=100
 RIB_SIZE_paper = --set run.density_scaling=1
 
@@ -76,6 +82,28 @@ rib-tension: build
 	    -o $(OUT)/rib-tension/$$d -q && \
 	  $(BUILD)/postproc/postproc report $(OUT)/rib-tension/$$d/run.h5 -o $(OUT)/rib-tension/$$d | grep -E "J2|J5|peak|strain_at" \
 	  || exit 1; done
+
+# Pullout at several normal stresses: independent runs, parallel under make -j.
+pullout: $(foreach s,$(STRESSES),$(OUT)/pullout/$(s)kPa/report.csv)
+	@examples/03-pullout/summary.sh $(OUT)/pullout $(STRESSES)
+
+$(OUT)/pullout/inputs.stamp: | build
+	@[ -n "$(PULL_SIZE_$(SIZE))" ] || { echo "SIZE must be small or paper, not '$(SIZE)'"; exit 2; }
+	@mkdir -p $(OUT)/pullout
+	$(BUILD)/gridgen/gridgen --preset $(GRID) --apertures $(PULL_APERTURES_$(SIZE)) --clamp-length 30 \
+	  --trim-transverse back -o $(OUT)/pullout/grid.h5 --png $(OUT)/pullout/grid.png -q
+	$(BUILD)/clumpgen/clumpgen synth --count 6 --seed 1 -o $(OUT)/pullout/gravel -q
+	$(BUILD)/clumpgen/clumpgen $(OUT)/pullout/gravel --ev 0.3 -o $(OUT)/pullout/clumps.h5 -q
+	@touch $@
+
+$(OUT)/pullout/%kPa/report.csv: $(OUT)/pullout/inputs.stamp
+	@mkdir -p $(OUT)/pullout/$*kPa
+	$(BUILD)/solver/solver $(PULL_SIZE_$(SIZE)) -o $(OUT)/pullout/$*kPa/run.h5 -q \
+	  --set grid.g.file=$(OUT)/pullout/grid.h5 --set protocol.library=$(OUT)/pullout/clumps.h5 \
+	  --set protocol.normal_stress=$*kPa --vtk $(OUT)/pullout/$*kPa/vtk
+	$(BUILD)/postproc/postproc curves $(OUT)/pullout/$*kPa/run.h5 --x pullout.displacement --y pullout.force_per_m \
+	  -o $(OUT)/pullout/$*kPa -q
+	$(BUILD)/postproc/postproc report $(OUT)/pullout/$*kPa/run.h5 -o $(OUT)/pullout/$*kPa -q
 
 clean:
 	rm -rf $(BUILD) $(OUT)

@@ -88,8 +88,10 @@ void Engine::step() {
     rebuild();
   std::fill(p.force.begin(), p.force.end(), V4{});
   std::fill(p.torque.begin(), p.torque.end(), V4{});
-  for (auto& w : walls)
+  for (auto& w : walls) {
     w.force = V4{};
+    w.kn_sum = 0;
+  }
   pair_forces(p, nl, table, dt, threads, buffers);
   if (!bonds.empty()) {
     const int broke = bond_forces(p, bonds, table, dt, threads, buffers);
@@ -106,9 +108,11 @@ void Engine::step() {
   for (auto& w : walls) {
     if (w.servo) {
       // Stress control along the normal: approach while the spheres push less than the target.
+      // The gain is capped so that one step's correction is at most half the stress error the
+      // wall's contact stiffness gives (PFC's servo rule): a stiff packing does not make it chatter.
       const double stress = -dot(w.force, w.normal) / w.servo_area;
-      const double vn = std::clamp(w.servo_gain * (w.servo_target - stress), -w.servo_max_speed,
-                                   w.servo_max_speed);
+      const double gain = w.kn_sum > 0 ? std::min(w.servo_gain, 0.5 * w.servo_area / (w.kn_sum * dt)) : w.servo_gain;
+      const double vn = std::clamp(gain * (w.servo_target - stress), -w.servo_max_speed, w.servo_max_speed);
       w.velocity = vn * w.normal;
     }
     w.point = w.point + dt * w.velocity;

@@ -329,6 +329,7 @@ void wall_forces(Particles& P, std::vector<Wall>& walls, const ContactTable& t, 
       const V4 vt = vrel - vn * n;
       const double meff = P.inv_mass_c[i] > 0 ? 1.0 / P.inv_mass_c[i] : 0.0;
       const double fn = normal_force(prm, k, ov, vn, meff);
+      w.kn_sum += k.kn;
       V4 fs = w.fs[c];
       tangential_force(prm, k, n, vt, 0.5 * dot(P.omega[i], n), dt, fn, fs);
       fs.w = 1;

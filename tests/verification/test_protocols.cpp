@@ -3,6 +3,7 @@
 // protocol keys' validation.
 #include "../unit/cli_helpers.hpp"
 #include "run_helpers.hpp"
+#include "interlock/core/clumps.hpp"
 #include "interlock/core/specimen_io.hpp"
 #include "interlock/gridgen/generate.hpp"
 #include "interlock/gridgen/grid_spec.hpp"
@@ -117,4 +118,146 @@ TEST_CASE("protocol keys are validated: one line naming the key", "[protocol][er
   CHECK(u.code != 0);
   CHECK_THAT(u.err, Contains("bend"));
   CHECK_THAT(u.err, Contains("rib-tension"));
+}
+
+namespace {
+
+// A library of one template: a ball of 10 mm radius (V_S and the principal moments of the ball).
+std::string ball_library() {
+  interlock::ClumpLibrary lib;
+  interlock::ClumpTemplate t;
+  t.name = "ball";
+  const double r = 0.01, V = 4.0 / 3.0 * M_PI * r * r * r;
+  t.spheres = {{0, 0, 0, r}};
+  t.volume = V;
+  t.principal_moments = {0.4 * r * r * V, 0.4 * r * r * V, 0.4 * r * r * V};
+  t.principal_axes = {interlock::Vec3{1, 0, 0}, interlock::Vec3{0, 1, 0}, interlock::Vec3{0, 0, 1}};
+  t.method = "greedy";
+  lib.templates.push_back(t);
+  lib.provenance.tool = "test";
+  const auto path = (cli_dir() / "balls.h5").string();
+  interlock::write_clumps(path, lib);
+  return path;
+}
+
+std::string pullout_scene(const std::string& name, const std::string& grid, const std::string& lib,
+                          const std::string& extra = "") {
+  const auto path = cli_dir() / name;
+  std::ofstream(path) << R"([run]
+local_damping = 0.7
+density_scaling = 100
+series_interval = "5 ms"
+threads = 1
+[material.agg]
+density = 2650
+[material.grid]
+density = 972
+mass_scaling = 2e4
+[material.wall]
+density = 7800
+[contact.agg]
+between = "agg agg"
+emod = "2e3 MPa"
+mu = 0.55
+[contact.agg-grid]
+between = "agg grid"
+emod = "1.5e3 MPa"
+mu = 0.44
+[contact.grid]
+between = "grid grid"
+emod = "3.52e4 MPa"
+mu = 0.44
+[contact.default]
+emod = "2e3 MPa"
+mu = 0
+[grid.g]
+file = ")" << grid << R"("
+[protocol]
+test = "pullout"
+library = ")" << lib << R"("
+length = "120 mm"
+width = "150 mm"
+height = "100 mm"
+d50 = "20 mm"
+cu = 1.3
+dry_density = 1250
+porosity0 = 0.5
+deposit_time = "0.25 s"
+settle_time = "0.1 s"
+compact_speed = 0.5
+prep_mu_factor = 0.1
+normal_stress = "25 kPa"
+stress_tolerance = 0.03
+pull_rate = "20 mm"
+ramp = "0.3 mm"
+pull_distance = "1 mm"
+)" << extra;
+  return path.string();
+}
+
+} // namespace
+
+TEST_CASE("pullout, reduced: every stage runs, the servo holds, mass is kept, the grid resists", "[verification][protocol]") {
+  const auto grid = seed000_grid("pull_grid.h5", "1", "2", {{"clamp-length", "30"}, {"trim-transverse", "back"}});
+  const auto lib = ball_library();
+  const auto out = (cli_dir() / "pull.h5").string();
+  const Run r = solver(pullout_scene("pull.toml", grid, lib) + " -q -o " + out);
+  INFO(r.err);
+  REQUIRE(r.code == 0);
+  REQUIRE(fs::exists(out));
+  CHECK_FALSE(fs::exists(out + ".partial"));
+  // Every stage ran, in order, and ended with a row.
+  const auto stage = column(out, "stage [-]");
+  CHECK(stage.front() == 0);
+  CHECK(stage.back() == 6);
+  // Both halves were compacted to the target dry density (the lids reached their levels).
+  CHECK(report_value(out, "lower.compact.target_reached [-]") == 1);
+  CHECK(report_value(out, "upper.compact.target_reached [-]") == 1);
+  // The servo brings the plate to the normal stress: within 10 % when the pull starts (this
+  // reduced run's loading stage ends by its time, before the 3 % criterion is met).
+  CHECK(report_value(out, "specimen.plate_stress [Pa]") == Approx(25e3).epsilon(0.1));
+  const auto ps = column(out, "plate.stress [Pa]");
+  CHECK(ps.back() == Approx(25e3).epsilon(0.25));
+  // Forces finite; the grid pulls back on the clamp (positive) at the end of the pull.
+  const auto f = column(out, "pullout.force [N]"), d = column(out, "pullout.displacement [m]");
+  for (double x : f)
+    CHECK(std::isfinite(x));
+  CHECK(f.back() > 0);
+  CHECK(d.back() == Approx(1e-3).epsilon(0.02));
+  CHECK(report_value(out, "pullout.peak_force [N]") >= f.back());
+  // Mass conserved: every clump placed is still inside the box.
+  const double clumps = report_value(out, "lower.clumps [-]") + report_value(out, "upper.clumps [-]");
+  const auto pos = last_positions(out);
+  const auto f5 = interlock::H5File::open(out);
+  std::string last;
+  for (int k = 0; k < 100; ++k) {
+    const std::string g = "/frames/" + std::string(6 - std::to_string(k).size(), '0') + std::to_string(k);
+    if (f5.exists(g))
+      last = g;
+  }
+  const auto body = f5.read_i32(last + "/spheres/body");
+  int inside = 0, members = 0;
+  for (size_t i = 0; i < body.size(); ++i) {
+    if (body[i] < 0)
+      continue;
+    ++members;
+    inside += pos[3 * i] > 0 && pos[3 * i] < 0.12 && std::abs(pos[3 * i + 1]) < 0.075 && pos[3 * i + 2] > 0 &&
+              pos[3 * i + 2] < 0.2;
+  }
+  CHECK(members == static_cast<int>(clumps));
+  CHECK(inside == members);
+}
+
+TEST_CASE("pullout: a grid that does not fit the box, or does not reach out of it, is refused", "[protocol][errors]") {
+  const auto lib = ball_library();
+  const auto out = (cli_dir() / "pull_bad.h5").string();
+  const auto longg = seed000_grid("pull_long.h5", "2", "2", {{"clamp-length", "30"}});
+  Run r = solver(pullout_scene("pull_long.toml", longg, lib) + " -q -o " + out);
+  CHECK(r.code != 0);
+  CHECK_THAT(r.err, Contains("length"));
+  const auto stubless = seed000_grid("pull_nostub.h5", "1", "2");
+  r = solver(pullout_scene("pull_nostub.toml", stubless, lib) + " -q -o " + out);
+  CHECK(r.code != 0);
+  CHECK_THAT(r.err, Contains("clamp-length"));
+  CHECK_FALSE(fs::exists(out));
 }

@@ -49,7 +49,8 @@ void declare_specimen(ParamSet& p) {
          "compaction plate speed, m/s (these times and speeds are at the real density: with density "
          "scaling f, times are multiplied and speeds divided by sqrt(f))");
   p.real("compact_cap", "100", Dim::Stress, "kPa", 0, kInf, true,
-         "compaction stops at this plate stress if the target density is not reached (reported)");
+         "the compaction plate pauses while its stress is above this (the stage ends at the target "
+         "density or at its time; reported)");
   p.real("ubf", "0.05", Dim::None, "", 0, 1, true,
          "equilibrium: mean unbalanced force / mean contact force below this");
   p.real("prep_mu_factor", "1", Dim::None, "", 0, 1, false,
@@ -209,7 +210,9 @@ Stage compact(const std::string& name, size_t wall, double floor_z, double area,
   };
   s.done = [=](const Setup& st) {
     const Wall& w = st.engine.walls[wall];
-    const bool there = k.dry_density <= 0 || w.point.z <= target_z(st) + 1e-4 || stress(st) >= k.compact_cap;
+    // The cap only pauses the plate (a dynamic peak relaxes); the stage ends at the target
+    // height in equilibrium, or at its time with what it reached.
+    const bool there = k.dry_density <= 0 || w.point.z <= target_z(st) + 1e-4;
     return there && st.engine.unbalanced_force_ratio() < k.ubf;
   };
   s.leave = [=](Setup& st) {

@@ -28,8 +28,10 @@ struct Wall {
   double servo_area = 0;     // m2 (the stress is |F . normal| / area)
   double servo_gain = 0;     // m/s per Pa
   double servo_max_speed = 0; // m/s
-  // Accumulated each step: force exerted by the spheres on the wall.
+  // Accumulated each step: force exerted by the spheres on the wall, and the normal stiffness
+  // of its contacts (the servo's gain is limited by it, as in PFC).
   V4 force;
+  double kn_sum = 0;
   // Candidate spheres (within skin of the wall) and their shear history.
   std::vector<std::int32_t> cand;
   std::vector<V4> fs, mr; // shear force and rolling moment histories
