@@ -22,6 +22,7 @@ SIZE      ?= small
 GRID      ?= seed000-biaxial65
 DIRECTION ?= MD CMD
 STRESSES  ?= 12.5 25 50
+PULL_THREADS ?= 1
 PULL_SIZE_small = examples/03-pullout/scene.toml
 PULL_SIZE_paper = examples/03-pullout/scene.toml --set protocol.length=300mm --set protocol.width=300mm \
   --set protocol.height=400mm --set protocol.d50=16.8mm --set protocol.cu=1.5 --set protocol.pull_distance=45mm
@@ -56,18 +57,12 @@ bench: build
 	bench/solver_vs_peers.sh $(BUILD)
 	$(BUILD)/bench/bench_solver_bodies 1
 
+# The README's main job: the small pullout at 25 kPa, from the grid and the clumps to the figures.
 demo: build
-	@mkdir -p $(OUT)
-	$(BUILD)/gridgen/gridgen --preset seed000-biaxial65 --apertures 4x3 --clamp-length 20 \
-	  --trim-transverse back -o $(OUT)/grid.h5 --vtk $(OUT)/grid.vtp --png $(OUT)/grid.png
-	$(BUILD)/clumpgen/clumpgen synth --count 5 --seed 1 -o $(OUT)/gravel -q
-	$(BUILD)/clumpgen/clumpgen $(OUT)/gravel --ev 0.087 --threads $(JOBS) -o $(OUT)/clumps.h5 \
-	  --summary $(OUT)/clumps.csv --png $(OUT)/clumps_png --vtk $(OUT)/clumps_vtk
-	$(BUILD)/solver/solver examples/01-settle-and-servo/scene.toml -o $(OUT)/settle.h5 --vtk $(OUT)/settle_vtk -q
-	$(BUILD)/postproc/postproc curves $(OUT)/settle.h5 --x time --y wall.top.normal_stress -o $(OUT)/settle -q
-	$(BUILD)/postproc/postproc roses $(OUT)/settle.h5 --contacts aggregate -o $(OUT)/settle
-	@echo "demo: wrote $(OUT)/grid.h5 (+ .vtp, .png), $(OUT)/clumps.h5 (+ clumps.csv, clumps_png/, clumps_vtk/),"
-	@echo "      $(OUT)/settle.h5 (+ settle_vtk/run.pvd) and $(OUT)/settle/ (curve and roses, CSV + PNG)"
+	$(MAKE) --no-print-directory pullout STRESSES=25 PULL_THREADS=$(JOBS)
+	$(BUILD)/postproc/postproc roses $(OUT)/pullout/25kPa/run.h5 --contacts aggregate -o $(OUT)/pullout/25kPa -q
+	@echo "demo: out/pullout/grid.png (the grid), out/pullout/25kPa/curve.png (pullout force against"
+	@echo "      clamp displacement), roses and report.csv there, vtk/run.pvd for ParaView"
 
 rib-tension: build
 	@[ -n "$(RIB_SIZE_$(SIZE))" ] || { echo "SIZE must be small or paper, not '$(SIZE)'"; exit 2; }
@@ -100,7 +95,7 @@ $(OUT)/pullout/%kPa/report.csv: $(OUT)/pullout/inputs.stamp
 	@mkdir -p $(OUT)/pullout/$*kPa
 	$(BUILD)/solver/solver $(PULL_SIZE_$(SIZE)) -o $(OUT)/pullout/$*kPa/run.h5 -q \
 	  --set grid.g.file=$(OUT)/pullout/grid.h5 --set protocol.library=$(OUT)/pullout/clumps.h5 \
-	  --set protocol.normal_stress=$*kPa --vtk $(OUT)/pullout/$*kPa/vtk
+	  --set protocol.normal_stress=$*kPa --threads $(PULL_THREADS) --vtk $(OUT)/pullout/$*kPa/vtk
 	$(BUILD)/postproc/postproc curves $(OUT)/pullout/$*kPa/run.h5 --x pullout.displacement --y pullout.force_per_m \
 	  -o $(OUT)/pullout/$*kPa -q
 	$(BUILD)/postproc/postproc report $(OUT)/pullout/$*kPa/run.h5 -o $(OUT)/pullout/$*kPa -q

@@ -80,6 +80,26 @@ void Setup::scale_inertia(size_t first_sphere, size_t first_clump) {
   }
 }
 
+void Setup::set_mass_scaling(int material, double factor) {
+  const double old = mass_scaling[material];
+  if (factor == old)
+    return;
+  Particles& p = engine.p;
+  for (size_t i = 0; i < p.size(); ++i) {
+    if (p.material[i] != material || p.body[i] >= 0 || p.vel[i].w == 0)
+      continue;
+    const double m_old = 1.0 / p.vel[i].w; // = m_real * density_scaling * old
+    // Weight kept real: the correction m_old (1/old - 1) g_eff becomes m_new (1/factor - 1) g_eff.
+    p.fext[i] = p.fext[i] + (-m_old * (1.0 / old - 1.0)) * engine.gravity;
+    const double m_new = m_old * factor / old;
+    p.fext[i] = p.fext[i] + (m_new * (1.0 / factor - 1.0)) * engine.gravity;
+    p.vel[i].w *= old / factor;
+    p.omega[i].w *= old / factor;
+    p.inv_mass_c[i] *= old / factor;
+  }
+  mass_scaling[material] = factor;
+}
+
 void Setup::insert_grid(size_t g, const V4& offset) {
   GridRecord& gr = grids[g];
   GridPlacement gp;

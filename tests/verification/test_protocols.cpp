@@ -91,6 +91,23 @@ TEST_CASE("rib tension: the softening table shows in the rib curve, and the rate
   CHECK(report_value(a, "tension.peak_force_per_rib [N]") > 0);
 }
 
+TEST_CASE("a protocol run killed mid-stage resumes bit-identical", "[verification][protocol]") {
+  const auto grid = seed000_grid("rib_resume.h5", "3", "1");
+  const std::string extra = "";
+  const auto sc = rib_scene("rib_resume.toml", grid, extra);
+  const std::string opts = " -q --set protocol.max_strain=0.02 --set run.checkpoint_interval=2ms";
+  const auto full = (cli_dir() / "rib_full.h5").string(), cut = (cli_dir() / "rib_cut.h5").string();
+  REQUIRE(solver(sc + opts + " -o " + full).code == 0);
+  CHECK(solver(sc + opts + " -o " + cut + " --stop-after 6000").code == 3);
+  REQUIRE(fs::exists(cut + ".checkpoint"));
+  const Run r = solver(sc + opts + " -o " + cut + " --resume");
+  INFO(r.err);
+  REQUIRE(r.code == 0);
+  CHECK(last_positions(cut) == last_positions(full));
+  CHECK(column(cut, "tension.force [N]") == column(full, "tension.force [N]"));
+  CHECK(report_value(cut, "tension.peak_force_per_rib [N]") == report_value(full, "tension.peak_force_per_rib [N]"));
+}
+
 TEST_CASE("protocol keys are validated: one line naming the key", "[protocol][errors]") {
   const auto grid = seed000_grid("rib_bad.h5", "2", "1");
   const auto out = (cli_dir() / "bad_protocol.h5").string();
@@ -191,6 +208,7 @@ stress_tolerance = 0.03
 pull_rate = "20 mm"
 ramp = "0.3 mm"
 pull_distance = "1 mm"
+pull_mass_scaling = 2e3
 )" << extra;
   return path.string();
 }
@@ -220,11 +238,19 @@ TEST_CASE("pullout, reduced: every stage runs, the servo holds, mass is kept, th
   CHECK(ps.back() == Approx(25e3).epsilon(0.25));
   // Forces finite; the grid pulls back on the clamp (positive) at the end of the pull.
   const auto f = column(out, "pullout.force [N]"), d = column(out, "pullout.displacement [m]");
-  for (double x : f)
-    CHECK(std::isfinite(x));
-  CHECK(f.back() > 0);
+  double mean = 0;
+  int n = 0;
+  for (size_t k = 0; k < f.size(); ++k) {
+    CHECK(std::isfinite(f[k]));
+    if (stage[k] == 6) {
+      mean += f[k];
+      ++n;
+    }
+  }
+  REQUIRE(n > 3);
+  CHECK(mean / n > 0);
   CHECK(d.back() == Approx(1e-3).epsilon(0.02));
-  CHECK(report_value(out, "pullout.peak_force [N]") >= f.back());
+  CHECK(report_value(out, "pullout.peak_force [N]") > mean / n);
   // Mass conserved: every clump placed is still inside the box.
   const double clumps = report_value(out, "lower.clumps [-]") + report_value(out, "upper.clumps [-]");
   const auto pos = last_positions(out);

@@ -301,3 +301,29 @@ TEST_CASE("a bonded grid on a floor: two threads reproduce themselves and agree 
     worst = std::max(worst, std::abs(pa[k] - pc[k]));
   CHECK(worst < 1e-9); // summation order differs between thread counts: round-off only
 }
+
+TEST_CASE("density and mass scaling slow the dynamics and keep the weight", "[verification][solver]") {
+  // One sphere of 5 mm (mass m) with density scaling 4 and its material's mass scaling 100: in free
+  // fall it accelerates at g / 400; resting on a floor it pushes with its real weight m g.
+  const double r = 0.005, m = 2650 * 4.0 / 3.0 * M_PI * r * r * r, g = 9.81;
+  auto scene = [&](const std::string& name, double z0, const std::string& duration) {
+    const auto p = cli_dir() / name;
+    std::ofstream(p) << "[run]\nduration = \"" << duration << "\"\ndensity_scaling = 4\nlocal_damping = 0.7\n"
+                     << "series_interval = \"1 ms\"\n[material.agg]\ndensity = 2650\nmass_scaling = 100\n"
+                     << "[material.wall]\n[contact.default]\nemod = \"20 MPa\"\nmu = 0.5\n"
+                     << "[spheres.s]\nfile = \"" << (cli_dir() / (name + ".xyzr")).string() << "\"\n"
+                     << "[wall.floor]\nmaterial = \"wall\"\n";
+    std::ofstream(cli_dir() / (name + ".xyzr")) << "0 0 " << z0 << " " << r << "\n";
+    return p.string();
+  };
+  const auto fall = (cli_dir() / "fall.h5").string(), rest = (cli_dir() / "rest.h5").string();
+  REQUIRE(solver(scene("fall.toml", 1.0, "0.2 s") + " -q -o " + fall).code == 0);
+  const auto f5 = interlock::H5File::open(fall);
+  // Local damping acts on free fall too (PFC): a = (1 - alpha) g / 400, except in the first step
+  // (velocity zero, so no damping): v = g/400 (0.3 t + 0.7 dt).
+  const auto v = f5.read_f64("/frames/000001/spheres/velocity");
+  const double t = f5.attr_number("/frames/000001", "time"), dt = f5.attr_number("/", "dt");
+  CHECK(v[2] == Approx(-g / 400 * (0.3 * t + 0.7 * dt)).epsilon(1e-6));
+  REQUIRE(solver(scene("rest.toml", r, "1 s") + " -q -o " + rest).code == 0);
+  CHECK(column(rest, "wall.floor.fz [N]").back() == Approx(-m * g).epsilon(1e-3));
+}

@@ -63,6 +63,9 @@ void declare_pullout(ParamSet& p) {
          "clamp speed after the ramp, mm/s (seed 003: 5 mm/s; seed 000: 1 mm/min in the laboratory)");
   p.real("ramp", "1.5", Dim::Length, "mm", 0, kInf, false, "the rate rises linearly from zero over this clamp displacement (seed 002: 1-2 mm)");
   p.real("pull_distance", "45", Dim::Length, "mm", 0, kInf, true, "clamp displacement at the end (seed 000: 45 mm)");
+  p.real("pull_mass_scaling", "0", Dim::None, "", 0, kInf, false,
+         "the grid material's mass scaling during the pull (0: keep the scene's); a heavy grid "
+         "speeds up the preparation, a light one keeps the pull free of its inertia");
 }
 
 void build_pullout(Setup& st, const Scene& sc) {
@@ -206,8 +209,16 @@ void build_pullout(Setup& st, const Scene& sc) {
       d += s.grids[g].spec.spheres.pos[c][0] + s.grids[g].offset.x - s.engine.p.pos[s.engine.p.index_of[s.grids[g].first_id + c]].x;
     return d / static_cast<double>(clamp.size());
   };
+  const double pull_ms = p.get_real("pull_mass_scaling");
+  const int gm = st.material_id(gr.material, where);
   Stage s7;
   s7.name = "pull";
+  s7.enter = [=](Setup& s) {
+    if (pull_ms > 0) {
+      s.set_mass_scaling(gm, pull_ms);
+      s.retime("pull");
+    }
+  };
   s7.max_duration = t_ramp + (dist - std::min(ramp, dist)) / v;
   s7.control = [=](Setup& s, double t) {
     const double vx = -v * (t_ramp > 0 ? std::min(1.0, (t + s.engine.dt) / t_ramp) : 1.0);

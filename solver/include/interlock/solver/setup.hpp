@@ -62,6 +62,9 @@ struct Setup {
   void retime(const std::string& stage);
   // Adds grid `g` to the engine at `offset` (its clamp held fixed, density scaling applied).
   void insert_grid(size_t g, const V4& offset);
+  // Changes the mass scaling of one material's free spheres (a grid) mid-run: inertia rescaled,
+  // weight kept real; then call retime.
+  void set_mass_scaling(int material, double factor);
   // Applies the scene's density scaling to the spheres and clumps added from `first_sphere`
   // and `first_clump` on.
   void scale_inertia(size_t first_sphere, size_t first_clump);
