@@ -257,6 +257,7 @@ TEST_CASE("postproc command line: a synthetic run, every analysis writes its fil
       {"curves " + run + " --x time --y nosuch", "nosuch"},
       {"shear-band " + run + " --grid-z 0.2 --threshold 1e9", "no band edge"},
       {"roses " + run + " --plane ab", "--plane"},
+      {"report " + run, "/report"},
   };
   for (const auto& c : cases) {
     const Run r = run_tool(P, c.args + o);
