@@ -7,8 +7,7 @@
 #include <string>
 #include <vector>
 
-inline std::vector<double> last_positions(const std::string& run) {
-  const auto f = interlock::H5File::open(run);
+inline std::string last_frame(const interlock::H5File& f) {
   std::string last;
   for (int k = 0; k < 1000; ++k) {
     const std::string g = "/frames/" + std::string(6 - std::to_string(k).size(), '0') + std::to_string(k);
@@ -16,7 +15,12 @@ inline std::vector<double> last_positions(const std::string& run) {
       break;
     last = g;
   }
-  return f.read_f64(last + "/spheres/position");
+  return last;
+}
+
+inline std::vector<double> last_positions(const std::string& run) {
+  const auto f = interlock::H5File::open(run);
+  return f.read_f64(last_frame(f) + "/spheres/position");
 }
 
 inline size_t name_index(const std::string& names_text, const std::string& name) {

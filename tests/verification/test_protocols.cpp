@@ -255,13 +255,7 @@ TEST_CASE("pullout, reduced: every stage runs, the servo holds, mass is kept, th
   const double clumps = report_value(out, "lower.clumps [-]") + report_value(out, "upper.clumps [-]");
   const auto pos = last_positions(out);
   const auto f5 = interlock::H5File::open(out);
-  std::string last;
-  for (int k = 0; k < 100; ++k) {
-    const std::string g = "/frames/" + std::string(6 - std::to_string(k).size(), '0') + std::to_string(k);
-    if (f5.exists(g))
-      last = g;
-  }
-  const auto body = f5.read_i32(last + "/spheres/body");
+  const auto body = f5.read_i32(last_frame(f5) + "/spheres/body");
   int inside = 0, members = 0;
   for (size_t i = 0; i < body.size(); ++i) {
     if (body[i] < 0)
