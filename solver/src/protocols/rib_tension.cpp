@@ -121,11 +121,10 @@ void build_rib_tension(Setup& st, const Scene& sc) {
       report_set(R, "tension.peak_force_per_m [N/m]", f * ribs * per_m);
       report_set(R, "tension.strain_at_peak [-]", e);
     }
-    for (double at : {0.02, 0.05}) { // secant stiffness where the strain first passes `at`
-      const std::string key = fmt::format("tension.J{:.0f}% [N/m]", 100 * at);
+    static const std::pair<double, const char*> secants[] = {{0.02, "tension.J2% [N/m]"}, {0.05, "tension.J5% [N/m]"}};
+    for (const auto& [at, key] : secants) // secant stiffness where the strain first passes `at`
       if (e >= at && !std::isfinite(report_get(R, key)))
         report_set(R, key, f * ribs * per_m / e);
-    }
   };
   s.done = [=](const Setup& su) {
     const double peak = report_get(su.report, "tension.peak_force_per_rib [N]", 0);
