@@ -15,7 +15,8 @@ DEB_PKGS = build-essential cmake pkg-config \
 SUDO := $(shell [ "$$(id -u)" = 0 ] || echo sudo)
 STAMP := $(BUILD)/.deps-ok
 
-.PHONY: deps configure build test demo bench clean rib-tension pullout
+.PHONY: deps configure build test demo bench clean rib-tension pullout direct-shear shear-run \
+  aperture-extension triaxial triaxial-run
 
 # Laboratory tests (docs/protocols.md). SIZE=small (default, minutes) or paper (seed dimensions).
 SIZE      ?= small
@@ -28,6 +29,30 @@ PULL_SIZE_paper = examples/03-pullout/scene.toml --set protocol.length=300mm --s
   --set protocol.height=400mm --set protocol.d50=16.8mm --set protocol.cu=1.5 --set protocol.pull_distance=45mm
 PULL_APERTURES_small = 2x2
 PULL_APERTURES_paper = 4x4
+# Direct shear: GRID and STRESSES given on the command line apply; otherwise seed 001's grid at 50 kPa.
+SHEAR_GRID     = $(if $(filter command line,$(origin GRID)),$(GRID),seed001-biaxial40)
+SHEAR_STRESSES = $(if $(filter command line,$(origin STRESSES)),$(STRESSES),50)
+SHEAR_THREADS ?= 1
+SHEAR_SIZE_small = examples/04-direct-shear/scene.toml
+SHEAR_SIZE_paper = examples/04-direct-shear/scene.toml --set protocol.upper_length=300mm \
+  --set protocol.lower_length=360mm --set protocol.width=300mm --set protocol.upper_height=200mm \
+  --set protocol.lower_height=200mm --set protocol.d50=16.8mm --set protocol.cu=1.5 --set protocol.shear_distance=30mm
+SHEAR_APERTURES_small = 4x3
+SHEAR_APERTURES_paper = 8x7
+# Aperture extension: GRID on the command line applies; otherwise seed 001's 40 mm grid.
+EXT_GRID = $(if $(filter command line,$(origin GRID)),$(GRID),seed001-biaxial40)
+EXT_SIZE_small = --set run.density_scaling=1e4
+EXT_SIZE_paper = --set run.density_scaling=1e2
+# Triaxial: GRID on the command line applies; otherwise seed 004's rectangular grid. CONFINING in kPa.
+TRI_GRID = $(if $(filter command line,$(origin GRID)),$(GRID),seed004-rect46x64)
+CONFINING ?= 34.5
+CYCLES_small = 16
+CYCLES_paper = 100
+TRI_SIZE_small = examples/06-triaxial/scene.toml
+TRI_SIZE_paper = examples/06-triaxial/scene.toml --set protocol.radius=152.5mm --set protocol.height=610mm \
+  --set protocol.d50=40mm
+TRI_APERTURES_small = 4x3
+TRI_APERTURES_paper = 8x6
 RIB_SIZE_small = --set run.density_scaling=100
 RIB_SIZE_paper = --set run.density_scaling=1
 
@@ -99,6 +124,80 @@ $(OUT)/pullout/%kPa/report.csv: $(OUT)/pullout/inputs.stamp
 	$(BUILD)/postproc/postproc curves $(OUT)/pullout/$*kPa/run.h5 --x pullout.displacement --y pullout.force_per_m \
 	  -o $(OUT)/pullout/$*kPa -q
 	$(BUILD)/postproc/postproc report $(OUT)/pullout/$*kPa/run.h5 -o $(OUT)/pullout/$*kPa -q
+
+# Direct shear, the aggregate alone (soil-*) and the grid-aggregate interface (grid-*) at each
+# normal stress: independent runs, parallel under make -j; the summary gives a = tau(s-g)/tau(s).
+direct-shear: $(foreach s,$(SHEAR_STRESSES),$(OUT)/direct-shear/soil-$(s)kPa/report.csv $(OUT)/direct-shear/grid-$(s)kPa/report.csv)
+	@examples/04-direct-shear/summary.sh $(OUT)/direct-shear $(SHEAR_STRESSES)
+
+$(OUT)/direct-shear/inputs.stamp: | build
+	@[ -n "$(SHEAR_SIZE_$(SIZE))" ] || { echo "SIZE must be small or paper, not '$(SIZE)'"; exit 2; }
+	@mkdir -p $(OUT)/direct-shear
+	$(BUILD)/gridgen/gridgen --preset $(SHEAR_GRID) --apertures $(SHEAR_APERTURES_$(SIZE)) \
+	  -o $(OUT)/direct-shear/grid.h5 --png $(OUT)/direct-shear/grid.png -q
+	$(BUILD)/clumpgen/clumpgen synth --count 6 --seed 1 -o $(OUT)/direct-shear/gravel -q
+	$(BUILD)/clumpgen/clumpgen $(OUT)/direct-shear/gravel --ev 0.3 -o $(OUT)/direct-shear/clumps.h5 -q
+	@touch $@
+
+$(OUT)/direct-shear/soil-%kPa/report.csv: $(OUT)/direct-shear/inputs.stamp
+	@$(MAKE) --no-print-directory shear-run RUN=$(OUT)/direct-shear/soil-$*kPa SIGMA=$* EXTRA="--set protocol.grid=none"
+$(OUT)/direct-shear/grid-%kPa/report.csv: $(OUT)/direct-shear/inputs.stamp
+	@$(MAKE) --no-print-directory shear-run RUN=$(OUT)/direct-shear/grid-$*kPa SIGMA=$*
+
+# One direct-shear run (used by the two rules above).
+shear-run:
+	@mkdir -p $(RUN)
+	$(BUILD)/solver/solver $(SHEAR_SIZE_$(SIZE)) -o $(RUN)/run.h5 -q --threads $(SHEAR_THREADS) \
+	  --set grid.g.file=$(OUT)/direct-shear/grid.h5 --set protocol.library=$(OUT)/direct-shear/clumps.h5 \
+	  --set protocol.normal_stress=$(SIGMA)kPa $(EXTRA) --vtk $(RUN)/vtk
+	$(BUILD)/postproc/postproc curves $(RUN)/run.h5 --stage shear --x shear.displacement --y shear.stress -o $(RUN) -q
+	mv $(RUN)/curve.csv $(RUN)/stress.csv && mv $(RUN)/curve.png $(RUN)/stress.png
+	$(BUILD)/postproc/postproc curves $(RUN)/run.h5 --stage shear --x shear.displacement --y shear.vertical -o $(RUN) -q
+	mv $(RUN)/curve.csv $(RUN)/vertical.csv && mv $(RUN)/curve.png $(RUN)/vertical.png
+	$(BUILD)/postproc/postproc report $(RUN)/run.h5 -o $(RUN) -q
+
+# Two-aperture extension: one run of a 2 x 1 aperture specimen.
+aperture-extension: build
+	@[ -n "$(EXT_SIZE_$(SIZE))" ] || { echo "SIZE must be small or paper, not '$(SIZE)'"; exit 2; }
+	@mkdir -p $(OUT)/aperture-extension
+	$(BUILD)/gridgen/gridgen --preset $(EXT_GRID) --apertures 2x1 -o $(OUT)/aperture-extension/grid.h5 \
+	  --png $(OUT)/aperture-extension/grid.png -q
+	$(BUILD)/solver/solver examples/05-aperture-extension/scene.toml -o $(OUT)/aperture-extension/run.h5 -q \
+	  --set grid.g.file=$(OUT)/aperture-extension/grid.h5 $(EXT_SIZE_$(SIZE)) --threads $(JOBS) \
+	  --vtk $(OUT)/aperture-extension/vtk
+	$(BUILD)/postproc/postproc curves $(OUT)/aperture-extension/run.h5 --x extension.displacement \
+	  --y extension.force -o $(OUT)/aperture-extension -q
+	$(BUILD)/postproc/postproc curves $(OUT)/aperture-extension/run.h5 --x extension.force \
+	  --y extension.hf_over_d -o $(OUT)/aperture-extension/hf -q
+	$(BUILD)/postproc/postproc report $(OUT)/aperture-extension/run.h5 -o $(OUT)/aperture-extension \
+	  | grep -E "rise|hf_over_d|final_force"
+
+# Repeated-load triaxial, unreinforced (none/) and with GRID (grid/): independent runs under make -j.
+triaxial: $(OUT)/triaxial/none/report.csv $(OUT)/triaxial/grid/report.csv
+	@examples/06-triaxial/summary.sh $(OUT)/triaxial $(CYCLES_$(SIZE))
+
+$(OUT)/triaxial/inputs.stamp: | build
+	@[ -n "$(TRI_SIZE_$(SIZE))" ] || { echo "SIZE must be small or paper, not '$(SIZE)'"; exit 2; }
+	@mkdir -p $(OUT)/triaxial
+	$(BUILD)/gridgen/gridgen --preset $(TRI_GRID) --apertures $(TRI_APERTURES_$(SIZE)) \
+	  -o $(OUT)/triaxial/grid.h5 --png $(OUT)/triaxial/grid.png -q
+	$(BUILD)/clumpgen/clumpgen synth --count 6 --seed 1 -o $(OUT)/triaxial/ballast -q
+	$(BUILD)/clumpgen/clumpgen $(OUT)/triaxial/ballast --ev 0.3 -o $(OUT)/triaxial/clumps.h5 -q
+	@touch $@
+
+$(OUT)/triaxial/none/report.csv: $(OUT)/triaxial/inputs.stamp
+	@$(MAKE) --no-print-directory triaxial-run RUN=$(OUT)/triaxial/none EXTRA="--set protocol.grid=none"
+$(OUT)/triaxial/grid/report.csv: $(OUT)/triaxial/inputs.stamp
+	@$(MAKE) --no-print-directory triaxial-run RUN=$(OUT)/triaxial/grid
+
+# One triaxial run (used by the two rules above).
+triaxial-run:
+	@mkdir -p $(RUN)
+	$(BUILD)/solver/solver $(TRI_SIZE_$(SIZE)) -o $(RUN)/run.h5 -q --threads 1 \
+	  --set grid.g.file=$(OUT)/triaxial/grid.h5 --set protocol.library=$(OUT)/triaxial/clumps.h5 \
+	  --set protocol.confining_stress=$(CONFINING)kPa --set protocol.cycles=$(CYCLES_$(SIZE)) $(EXTRA) --vtk $(RUN)/vtk
+	$(BUILD)/postproc/postproc curves $(RUN)/run.h5 --x time --y triaxial.settlement -o $(RUN) -q
+	$(BUILD)/postproc/postproc report $(RUN)/run.h5 -o $(RUN) -q
 
 clean:
 	rm -rf $(BUILD) $(OUT)

@@ -60,6 +60,7 @@ int main(int argc, char** argv) {
     if (n == "curves") {
       s->add_option("--x", o.x_series, "series on the x axis")->required();
       s->add_option("--y", o.y_series, "series on the y axis")->required();
+      s->add_option("--stage", o.stage, "only the rows of this stage of a protocol run (e.g. shear, pull)");
     }
   }
   if (const int rc = parse_command_line(app, argc, argv, "postproc"); rc >= 0)

@@ -9,6 +9,7 @@
 #include "interlock/postproc/roses.hpp"
 #include "interlock/postproc/shear_band.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <filesystem>
 #include <fmt/format.h>
@@ -294,8 +295,25 @@ void run_curves(const RunFile& r, const Options& o, std::vector<std::string>& w)
       yn = n;
   }
   t.header = {with_unit(xn), with_unit(yn)};
+  std::vector<double> stage;
+  double keep = -1;
+  if (!o.stage.empty()) {
+    const auto it = std::find(s.stages.begin(), s.stages.end(), o.stage);
+    if (it == s.stages.end()) {
+      std::string known;
+      for (const auto& n : s.stages)
+        known += (known.empty() ? "" : ", ") + n;
+      fail("command line", "--stage", o.stage,
+           s.stages.empty() ? "the run has no stages (plain scenes have none)" : "no such stage (the run has: " + known + ")");
+    }
+    keep = static_cast<double>(it - s.stages.begin());
+    stage = s.column("stage [-]", r.path());
+  }
   for (size_t k = 0; k < x.size(); ++k)
-    t.rows.push_back({x[k], y[k]});
+    if (keep < 0 || stage[k] == keep)
+      t.rows.push_back({x[k], y[k]});
+  if (t.rows.empty())
+    fail(r.path(), "stage", o.stage, "the stage logged no rows");
   const auto csv = out(o, "curve.csv");
   write_csv(csv, t);
   emit(w, csv);

@@ -96,6 +96,8 @@ Series RunFile::series() const {
   if (!f.exists("/series"))
     fail(path_, "missing group /series");
   s.names = lines_of(f.attr_text("/series", "names"));
+  if (f.has_attr("/series", "stages"))
+    s.stages = lines_of(f.attr_text("/series", "stages"));
   size_t cols = 0;
   s.values = f.read_f64("/series/values", &cols);
   if (!s.values.empty() && cols != s.names.size())

@@ -10,12 +10,18 @@ long key3(long a, long b, long c) { return ((a + 1) << 42) | ((b + 1) << 21) | (
 Placer::Placer(const V4& lo, const V4& hi, double rmax, std::uint64_t seed)
     : lo_(lo), hi_(hi), cell_(2 * rmax), rng_(seed) {}
 
+bool Placer::in_region(const V4& c, double bound) const {
+  if (cyl_r_ <= 0)
+    return true;
+  return std::hypot(c.x - 0.5 * (lo_.x + hi_.x), c.y - 0.5 * (lo_.y + hi_.y)) + bound <= cyl_r_;
+}
+
 bool Placer::place(double r, V4& out, int tries) {
   std::uniform_real_distribution<double> ux(lo_.x + r, hi_.x - r), uy(lo_.y + r, hi_.y - r),
       uz(lo_.z + r, hi_.z - r);
   for (int t = 0; t < tries; ++t) {
     const V4 c{ux(rng_), uy(rng_), uz(rng_), r};
-    if (free(c)) {
+    if (in_region(c, r) && free(c)) {
       cells_[key(c)].push_back(c);
       out = c;
       return true;
@@ -32,6 +38,8 @@ bool Placer::place_group(const std::vector<V4>& members, double bound, V4& centr
   for (int t = 0; t < tries; ++t) {
     const V4 c{ux(rng_), uy(rng_), uz(rng_), 0};
     q = random_quaternion(rng_);
+    if (!in_region(c, bound))
+      continue;
     bool ok = true;
     for (size_t m = 0; m < members.size() && ok; ++m) {
       world[m] = c + rotate(q, members[m]);

@@ -164,6 +164,10 @@ void write_static(H5File& f, const Setup& st, const Scene& sc, const std::string
 // What is known only at the end: the grids' places in the run, the stages' figures.
 void write_final(H5File& f, const Setup& st) {
   f.attr("/", "dt", st.engine.dt);
+  std::string stages; // the names behind the series' stage numbers
+  for (const auto& sg : st.stages)
+    stages += (stages.empty() ? "" : "\n") + sg.name;
+  f.attr("/series", "stages", stages);
   for (const auto& g : st.grids) {
     if (g.first_id < 0)
       continue;

@@ -252,31 +252,18 @@ Setup build_setup(const Scene& sc) {
   }
 
   for (const auto* s : sc.of("membrane")) {
-    // Rectangles on the faces of a regular prism around the cylinder (tangent at its radius): each
-    // moves along its inward normal only (radially) under its own servo.
-    const V4 c = v4(s->params.get_vec3("centre"));
-    const double R = s->params.get_real("radius"), H = s->params.get_real("height");
-    const int nl = static_cast<int>(s->params.get_int("layers")), ns = static_cast<int>(s->params.get_int("segments"));
-    const double half_w = R * std::tan(kPi / ns), half_h = H / (2 * nl);
-    for (int l = 0; l < nl; ++l)
-      for (int k = 0; k < ns; ++k) {
-        const double th = 2 * kPi * (k + 0.5) / ns;
-        Wall w;
-        w.name = fmt::format("{}.{}.{}", s->name, l, k);
-        w.normal = {-std::cos(th), -std::sin(th), 0, 0};
-        w.point = {c.x + R * std::cos(th), c.y + R * std::sin(th), c.z + (2 * l + 1) * half_h, 0};
-        w.u = {-std::sin(th), std::cos(th), 0, 0};
-        w.v = cross(w.normal, w.u);
-        w.half_u = half_w;
-        w.half_v = half_h;
-        w.material = material(*s);
-        w.servo = true;
-        w.servo_target = s->params.get_real("pressure");
-        w.servo_area = 4 * half_w * half_h;
-        w.servo_gain = s->params.get_real("gain");
-        w.servo_max_speed = s->params.get_real("max_speed");
-        e.walls.push_back(w);
-      }
+    MembraneSpec m;
+    m.name = s->name;
+    m.centre = v4(s->params.get_vec3("centre"));
+    m.radius = s->params.get_real("radius");
+    m.height = s->params.get_real("height");
+    m.layers = static_cast<int>(s->params.get_int("layers"));
+    m.segments = static_cast<int>(s->params.get_int("segments"));
+    m.material = material(*s);
+    m.pressure = s->params.get_real("pressure");
+    m.gain = s->params.get_real("gain");
+    m.max_speed = s->params.get_real("max_speed");
+    add_membrane(e.walls, m);
   }
 
   for (const auto* s : sc.of("grid")) {

@@ -1,6 +1,8 @@
 #include "interlock/solver/walls.hpp"
 
 #include <algorithm>
+#include <cmath>
+#include <fmt/format.h>
 
 namespace interlock::solver {
 
@@ -31,6 +33,31 @@ bool Wall::touch(const V4& x, V4& n, double& ov) const {
   n = normal;
   ov = x.w - dn;
   return true;
+}
+
+void add_membrane(std::vector<Wall>& walls, const MembraneSpec& m) {
+  constexpr double pi = 3.14159265358979323846;
+  const double half_w = m.radius * std::tan(pi / m.segments), half_h = m.height / (2 * m.layers);
+  for (int l = 0; l < m.layers; ++l)
+    for (int k = 0; k < m.segments; ++k) {
+      const double th = 2 * pi * (k + 0.5) / m.segments;
+      Wall w;
+      w.name = fmt::format("{}.{}.{}", m.name, l, k);
+      w.normal = {-std::cos(th), -std::sin(th), 0, 0};
+      w.point = {m.centre.x + m.radius * std::cos(th), m.centre.y + m.radius * std::sin(th),
+                 m.centre.z + (2 * l + 1) * half_h, 0};
+      w.u = {-std::sin(th), std::cos(th), 0, 0};
+      w.v = cross(w.normal, w.u);
+      w.half_u = half_w;
+      w.half_v = half_h;
+      w.material = m.material;
+      w.servo = m.servo_on;
+      w.servo_target = m.pressure;
+      w.servo_area = 4 * half_w * half_h;
+      w.servo_gain = m.gain;
+      w.servo_max_speed = m.max_speed;
+      walls.push_back(w);
+    }
 }
 
 } // namespace interlock::solver

@@ -2,11 +2,8 @@
 // against the softening table and the rate check, a small pullout with every stage, and the
 // protocol keys' validation.
 #include "../unit/cli_helpers.hpp"
+#include "protocol_helpers.hpp"
 #include "run_helpers.hpp"
-#include "interlock/core/clumps.hpp"
-#include "interlock/core/specimen_io.hpp"
-#include "interlock/gridgen/generate.hpp"
-#include "interlock/gridgen/grid_spec.hpp"
 
 #include <catch2/catch.hpp>
 #include <cmath>
@@ -15,22 +12,6 @@ namespace fs = std::filesystem;
 using Catch::Matchers::Contains;
 
 namespace {
-
-Run solver(const std::string& args) { return run_tool(SOLVER_EXE, args); }
-
-std::string seed000_grid(const std::string& name, const std::string& apertures_md, const std::string& apertures_cmd,
-                         const std::vector<std::pair<std::string, std::string>>& extra = {}) {
-  interlock::ParamSet p;
-  interlock::gridgen::declare_grid_params(p);
-  interlock::gridgen::apply_preset(p, "seed000-biaxial65");
-  p.set("apertures-md", apertures_md, "t");
-  p.set("apertures-cmd", apertures_cmd, "t");
-  for (const auto& [k, v] : extra)
-    p.set(k, v, "t");
-  const auto path = (cli_dir() / name).string();
-  interlock::write_specimen(path, interlock::gridgen::generate(interlock::gridgen::grid_spec(p)));
-  return path;
-}
 
 std::string rib_scene(const std::string& name, const std::string& grid, const std::string& protocol_extra) {
   const auto path = cli_dir() / name;
@@ -56,8 +37,8 @@ double force_at(const std::string& run, double strain) {
 } // namespace
 
 TEST_CASE("rib tension: the softening table shows in the rib curve, and the rate does not", "[verification][protocol]") {
-  const auto soft = seed000_grid("rib_soft.h5", "3", "1");
-  const auto lin = seed000_grid("rib_lin.h5", "3", "1",
+  const auto soft = preset_grid("seed000-biaxial65", "rib_soft.h5", "3", "1");
+  const auto lin = preset_grid("seed000-biaxial65", "rib_lin.h5", "3", "1",
                                 {{"bond.md.soft-l2", "1"}, {"bond.md.soft-l3", "1"}, {"bond.junction.soft-l2", "1"},
                                  {"bond.junction.soft-l3", "1"}, {"bond.cross.soft-l2", "1"}, {"bond.cross.soft-l3", "1"}});
   const auto a = (cli_dir() / "rib_soft_run.h5").string(), b = (cli_dir() / "rib_lin_run.h5").string(),
@@ -92,7 +73,7 @@ TEST_CASE("rib tension: the softening table shows in the rib curve, and the rate
 }
 
 TEST_CASE("a protocol run killed mid-stage resumes bit-identical", "[verification][protocol]") {
-  const auto grid = seed000_grid("rib_resume.h5", "3", "1");
+  const auto grid = preset_grid("seed000-biaxial65", "rib_resume.h5", "3", "1");
   const std::string extra = "";
   const auto sc = rib_scene("rib_resume.toml", grid, extra);
   const std::string opts = " -q --set protocol.max_strain=0.02 --set run.checkpoint_interval=2ms";
@@ -109,7 +90,7 @@ TEST_CASE("a protocol run killed mid-stage resumes bit-identical", "[verificatio
 }
 
 TEST_CASE("protocol keys are validated: one line naming the key", "[protocol][errors]") {
-  const auto grid = seed000_grid("rib_bad.h5", "2", "1");
+  const auto grid = preset_grid("seed000-biaxial65", "rib_bad.h5", "2", "1");
   const auto out = (cli_dir() / "bad_protocol.h5").string();
   struct Case {
     std::string extra, set, expect;
@@ -139,55 +120,10 @@ TEST_CASE("protocol keys are validated: one line naming the key", "[protocol][er
 
 namespace {
 
-// A library of one template: a ball of 10 mm radius (V_S and the principal moments of the ball).
-std::string ball_library() {
-  interlock::ClumpLibrary lib;
-  interlock::ClumpTemplate t;
-  t.name = "ball";
-  const double r = 0.01, V = 4.0 / 3.0 * M_PI * r * r * r;
-  t.spheres = {{0, 0, 0, r}};
-  t.volume = V;
-  t.principal_moments = {0.4 * r * r * V, 0.4 * r * r * V, 0.4 * r * r * V};
-  t.principal_axes = {interlock::Vec3{1, 0, 0}, interlock::Vec3{0, 1, 0}, interlock::Vec3{0, 0, 1}};
-  t.method = "greedy";
-  lib.templates.push_back(t);
-  lib.provenance.tool = "test";
-  const auto path = (cli_dir() / "balls.h5").string();
-  interlock::write_clumps(path, lib);
-  return path;
-}
-
 std::string pullout_scene(const std::string& name, const std::string& grid, const std::string& lib,
                           const std::string& extra = "") {
   const auto path = cli_dir() / name;
-  std::ofstream(path) << R"([run]
-local_damping = 0.7
-density_scaling = 100
-series_interval = "5 ms"
-threads = 1
-[material.agg]
-density = 2650
-[material.grid]
-density = 972
-mass_scaling = 2e4
-[material.wall]
-density = 7800
-[contact.agg]
-between = "agg agg"
-emod = "2e3 MPa"
-mu = 0.55
-[contact.agg-grid]
-between = "agg grid"
-emod = "1.5e3 MPa"
-mu = 0.44
-[contact.grid]
-between = "grid grid"
-emod = "3.52e4 MPa"
-mu = 0.44
-[contact.default]
-emod = "2e3 MPa"
-mu = 0
-[grid.g]
+  std::ofstream(path) << granular_head("1.5e3 MPa") << R"([grid.g]
 file = ")" << grid << R"("
 [protocol]
 test = "pullout"
@@ -216,7 +152,7 @@ pull_mass_scaling = 2e3
 } // namespace
 
 TEST_CASE("pullout, reduced: every stage runs, the servo holds, mass is kept, the grid resists", "[verification][protocol]") {
-  const auto grid = seed000_grid("pull_grid.h5", "1", "2", {{"clamp-length", "30"}, {"trim-transverse", "back"}});
+  const auto grid = preset_grid("seed000-biaxial65", "pull_grid.h5", "1", "2", {{"clamp-length", "30"}, {"trim-transverse", "back"}});
   const auto lib = ball_library();
   const auto out = (cli_dir() / "pull.h5").string();
   const Run r = solver(pullout_scene("pull.toml", grid, lib) + " -q -o " + out);
@@ -252,32 +188,64 @@ TEST_CASE("pullout, reduced: every stage runs, the servo holds, mass is kept, th
   CHECK(d.back() == Approx(1e-3).epsilon(0.02));
   CHECK(report_value(out, "pullout.peak_force [N]") > mean / n);
   // Mass conserved: every clump placed is still inside the box.
-  const double clumps = report_value(out, "lower.clumps [-]") + report_value(out, "upper.clumps [-]");
-  const auto pos = last_positions(out);
-  const auto f5 = interlock::H5File::open(out);
-  const auto body = f5.read_i32(last_frame(f5) + "/spheres/body");
-  int inside = 0, members = 0;
-  for (size_t i = 0; i < body.size(); ++i) {
-    if (body[i] < 0)
-      continue;
-    ++members;
-    inside += pos[3 * i] > 0 && pos[3 * i] < 0.12 && std::abs(pos[3 * i + 1]) < 0.075 && pos[3 * i + 2] > 0 &&
-              pos[3 * i + 2] < 0.2;
-  }
-  CHECK(members == static_cast<int>(clumps));
-  CHECK(inside == members);
+  check_clumps_inside(out, 0, 0.12, 0.075, 0.2);
 }
 
 TEST_CASE("pullout: a grid that does not fit the box, or does not reach out of it, is refused", "[protocol][errors]") {
   const auto lib = ball_library();
   const auto out = (cli_dir() / "pull_bad.h5").string();
-  const auto longg = seed000_grid("pull_long.h5", "2", "2", {{"clamp-length", "30"}});
+  const auto longg = preset_grid("seed000-biaxial65", "pull_long.h5", "2", "2", {{"clamp-length", "30"}});
   Run r = solver(pullout_scene("pull_long.toml", longg, lib) + " -q -o " + out);
   CHECK(r.code != 0);
   CHECK_THAT(r.err, Contains("length"));
-  const auto stubless = seed000_grid("pull_nostub.h5", "1", "2");
+  const auto stubless = preset_grid("seed000-biaxial65", "pull_nostub.h5", "1", "2");
   r = solver(pullout_scene("pull_nostub.toml", stubless, lib) + " -q -o " + out);
   CHECK(r.code != 0);
   CHECK_THAT(r.err, Contains("clamp-length"));
+  CHECK_FALSE(fs::exists(out));
+}
+
+namespace {
+std::string extension_scene(const std::string& name, const std::string& grid) {
+  const auto path = cli_dir() / name;
+  std::ofstream(path) << "[run]\nlocal_damping = 0.7\ndensity_scaling = 1e4\nseries_interval = \"1 ms\"\n"
+                      << "[material.grid]\ndensity = 972\n[contact.default]\nemod = \"6e2 MPa\"\nmu = 0.43\n"
+                      << "[grid.g]\nfile = \"" << grid << "\"\n"
+                      << "[protocol]\ntest = \"aperture-extension\"\npull_rate = \"40 mm\"\nmax_force = \"0.12 kN\"\n"
+                      << "report_force = \"0.1 kN\"\nimperfection = \"0.5 mm\"\n";
+  return path.string();
+}
+} // namespace
+
+TEST_CASE("aperture extension, reduced: the pull rises, the middle rib curls up and the junctions close in", "[verification][protocol]") {
+  const auto grid = preset_grid("seed001-biaxial40", "ext_grid.h5", "2", "1");
+  const auto out = (cli_dir() / "ext.h5").string();
+  const Run r = solver(extension_scene("ext.toml", grid) + " -q -o " + out);
+  INFO(r.err);
+  REQUIRE(r.code == 0);
+  const auto f = column(out, "extension.force [N]"), h = column(out, "extension.rise [m]");
+  const auto d = column(out, "extension.junction_distance [m]"), u = column(out, "extension.displacement [m]");
+  for (size_t k = 0; k < f.size(); ++k)
+    CHECK(std::isfinite(f[k]));
+  // The test ends at the force limit, reached by pulling (positive displacement and force).
+  CHECK(report_value(out, "extension.final_force [N]") >= 120);
+  CHECK(u.back() > 0);
+  // Starting from the 0.5 mm imperfection, the rib rises (up: the imperfection's side) as the
+  // junctions it joins are drawn together.
+  CHECK(h.front() == Approx(0.5e-3).margin(0.05e-3));
+  CHECK(h.back() > 2 * h.front());
+  CHECK(d.back() < d.front());
+  const double spacing = report_value(out, "extension.junction_spacing [m]");
+  CHECK(spacing == Approx(0.04).epsilon(1e-6));
+  CHECK(report_value(out, "extension.rise_over_spacing [-]") == Approx(report_value(out, "extension.rise [m]") / spacing));
+}
+
+TEST_CASE("aperture extension: a grid without two apertures along MD is refused", "[protocol][errors]") {
+  const auto grid = preset_grid("seed001-biaxial40", "ext_bad.h5", "3", "1");
+  const auto out = (cli_dir() / "ext_bad.h5.run").string();
+  const Run r = solver(extension_scene("ext_bad.toml", grid) + " -q -o " + out);
+  CHECK(r.code != 0);
+  CHECK_THAT(r.err, Contains("2x1"));
+  CHECK(lines(r.err) == 1);
   CHECK_FALSE(fs::exists(out));
 }

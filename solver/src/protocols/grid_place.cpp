@@ -40,6 +40,31 @@ std::vector<int> set_clamp(Specimen& s, const std::function<bool(const Vec3&)>& 
   return c;
 }
 
+V4 clamp_force(const Setup& st, size_t g, const std::vector<int>& clamp) {
+  V4 f;
+  for (int c : clamp)
+    f = f + st.engine.p.force[st.engine.p.index_of[st.grids[g].first_id + c]];
+  return {f.x, f.y, f.z, 0};
+}
+
+V4 clamp_displacement(const Setup& st, size_t g, const std::vector<int>& clamp) {
+  const GridRecord& gr = st.grids[g];
+  V4 d;
+  for (int c : clamp) {
+    const V4& x = st.engine.p.pos[st.engine.p.index_of[gr.first_id + c]];
+    const auto& x0 = gr.spec.spheres.pos[c];
+    d = d + V4{x.x - x0[0] - gr.offset.x, x.y - x0[1] - gr.offset.y, x.z - x0[2] - gr.offset.z, 0};
+  }
+  return clamp.empty() ? d : (1.0 / static_cast<double>(clamp.size())) * d;
+}
+
+void set_clamp_velocity(Setup& st, size_t g, const std::vector<int>& clamp, const V4& v) {
+  for (int c : clamp) {
+    V4& u = st.engine.p.vel[st.engine.p.index_of[st.grids[g].first_id + c]];
+    u = {v.x, v.y, v.z, u.w};
+  }
+}
+
 Specimen cut(const Specimen& s, const std::function<bool(size_t)>& keep) {
   Specimen o = s;
   o.spheres = {};

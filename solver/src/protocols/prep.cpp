@@ -86,10 +86,11 @@ SpecimenKeys read_specimen_keys(const Setup& st, const Scene& sc) {
 }
 
 FillResult fill(Setup& st, const ClumpLibrary& lib, const SpecimenKeys& k, const V4& lo, const V4& hi,
-                std::uint64_t seed) {
+                std::uint64_t seed, double radius) {
   if (lib.templates.empty())
     fail(k.library, "the clump library holds no templates");
-  const double region = (hi.x - lo.x) * (hi.y - lo.y) * (hi.z - lo.z);
+  const double plan = radius > 0 ? kPi * radius * radius : (hi.x - lo.x) * (hi.y - lo.y);
+  const double region = plan * (hi.z - lo.z);
   std::mt19937_64 rng(seed);
   const auto d = draw_diameters(k.grading, (1 - k.porosity0) * region, rng);
   const int mat = st.material_id(k.agg_material, "[protocol] agg_material");
@@ -105,6 +106,7 @@ FillResult fill(Setup& st, const ClumpLibrary& lib, const SpecimenKeys& k, const
     for (const auto& q : t.spheres)
       rmax = std::max(rmax, q[3] / equivalent_diameter(t));
   Placer pl(lo, hi, rmax * k.grading.dmax(), seed ^ 0x9e3779b97f4a7c15ull);
+  pl.set_cylinder(radius);
   FillResult r;
   const size_t n0 = st.engine.p.size(), c0 = st.engine.clumps.size();
   for (size_t i : order) {
@@ -126,7 +128,7 @@ FillResult fill(Setup& st, const ClumpLibrary& lib, const SpecimenKeys& k, const
   r.clumps = static_cast<long>(d.size());
   r.mass = r.solid_volume * k.solid_density;
   const V4& h = pl.hi();
-  r.porosity = 1 - r.solid_volume / ((h.x - lo.x) * (h.y - lo.y) * (h.z - lo.z));
+  r.porosity = 1 - r.solid_volume / (plan * (h.z - lo.z));
   return r;
 }
 
@@ -166,7 +168,12 @@ double specimen_top(const Engine& e) {
 
 void report_state(Setup& st, const std::string& prefix, double floor_z, double top_z, double area,
                   double mass, double solid_density) {
-  const double h = top_z - floor_z, rho = mass / (area * h);
+  report_state_volume(st, prefix, top_z - floor_z, area * (top_z - floor_z), mass, solid_density);
+}
+
+void report_state_volume(Setup& st, const std::string& prefix, double h, double volume, double mass,
+                         double solid_density) {
+  const double rho = mass / volume;
   report_set(st.report, prefix + ".height [m]", h);
   report_set(st.report, prefix + ".dry_density [kg/m3]", rho);
   report_set(st.report, prefix + ".porosity [-]", 1 - rho / solid_density);

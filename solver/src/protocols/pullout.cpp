@@ -5,7 +5,7 @@
 // stress applied by the servo-controlled top plate; the clamp outside the box pulled at a rate
 // ramped from zero over the first millimetres, then constant.
 #include "interlock/solver/protocols/grid_place.hpp"
-#include "interlock/solver/protocols/prep.hpp"
+#include "interlock/solver/protocols/layered.hpp"
 #include "interlock/solver/protocols/protocol.hpp"
 
 #include "interlock/core/error.hpp"
@@ -19,26 +19,12 @@
 namespace interlock::solver {
 namespace {
 constexpr double kInf = std::numeric_limits<double>::infinity();
-
-Wall plane(const std::string& name, const V4& point, const V4& normal, int material) {
-  Wall w;
-  w.name = name;
-  w.point = point;
-  w.normal = normal;
-  w.material = material;
-  return w;
-}
+using prep::plane_wall;
 
 // A rectangle in the plane x = x0 facing +x, spanning y in [-hw, hw] and z in [z0, z1].
 Wall front_rect(const std::string& name, double x0, double hw, double z0, double z1, int material) {
-  Wall w = plane(name, {x0, 0, 0.5 * (z0 + z1), 0}, {1, 0, 0, 0}, material);
-  w.u = {0, 1, 0, 0};
-  w.v = cross(w.normal, w.u);
-  w.half_u = hw;
-  w.half_v = 0.5 * (z1 - z0);
-  return w;
+  return prep::rect_wall(name, {x0, 0, 0.5 * (z0 + z1), 0}, {1, 0, 0, 0}, {0, 1, 0, 0}, hw, 0.5 * (z1 - z0), material);
 }
-
 } // namespace
 
 void declare_pullout(ParamSet& p) {
@@ -54,11 +40,7 @@ void declare_pullout(ParamSet& p) {
          "clearance between the grid's surfaces and the protective walls");
   p.real("embed", "15", Dim::Length, "mm", 0, kInf, false,
          "distance of the grid's first junction column behind the front wall");
-  p.real("normal_stress", "25", Dim::Stress, "kPa", 0, kInf, true, "normal stress on the top plate (seed 000: 12.5, 25, 50 kPa)");
-  p.real("servo_gain", "2e-6", Dim::None, "", 0, kInf, true, "top plate servo gain, m/s per Pa");
-  p.real("servo_max_speed", "0.05", Dim::None, "", 0, kInf, true, "top plate servo speed limit, m/s");
-  p.real("stress_tolerance", "0.03", Dim::None, "", 0, 1, true,
-         "the loading stage ends when the plate stress is within this fraction of the target");
+  prep::declare_normal_load(p, "25", "normal stress on the top plate (seed 000: 12.5, 25, 50 kPa)");
   p.real("pull_rate", "5", Dim::Length, "mm", 0, kInf, true,
          "clamp speed after the ramp, mm/s (seed 003: 5 mm/s; seed 000: 1 mm/min in the laboratory)");
   p.real("ramp", "1.5", Dim::Length, "mm", 0, kInf, false, "the rate rises linearly from zero over this clamp displacement (seed 002: 1-2 mm)");
@@ -94,121 +76,51 @@ void build_pullout(Setup& st, const Scene& sc) {
   const double gw = box.hi[1] - box.lo[1];
 
   const int wm = st.material_id(k.wall_material, where), pm = st.material_id(p.get_text("protective_material"), where);
-  const int am = st.material_id(k.agg_material, where);
   const double tall = 3 * H, A = L * W;
   auto& walls = st.engine.walls;
-  walls.push_back(plane("floor", {0, 0, 0, 0}, {0, 0, 1, 0}, wm));
-  walls.push_back(plane("back", {L, 0, 0, 0}, {-1, 0, 0, 0}, wm));
-  walls.push_back(plane("left", {0, -W / 2, 0, 0}, {0, 1, 0, 0}, wm));
-  walls.push_back(plane("right", {0, W / 2, 0, 0}, {0, -1, 0, 0}, wm));
+  walls.push_back(plane_wall("floor", {0, 0, 0, 0}, {0, 0, 1, 0}, wm));
+  walls.push_back(plane_wall("back", {L, 0, 0, 0}, {-1, 0, 0, 0}, wm));
+  walls.push_back(plane_wall("left", {0, -W / 2, 0, 0}, {0, 1, 0, 0}, wm));
+  walls.push_back(plane_wall("right", {0, W / 2, 0, 0}, {0, -1, 0, 0}, wm));
   walls.push_back(front_rect("front_lower", 0, W / 2, 0, zg - slot / 2, wm));
   walls.push_back(front_rect("front_upper", 0, W / 2, zg + slot / 2, tall, wm));
   const size_t cover = walls.size();
   walls.push_back(front_rect("slot_cover", 0, W / 2, zg - slot / 2, zg + slot / 2, wm));
   const size_t lid = walls.size();
-  walls.push_back(plane("lid", {0, 0, tall, 0}, {0, 0, -1, 0}, pm));
+  walls.push_back(plane_wall("lid", {0, 0, tall, 0}, {0, 0, -1, 0}, pm));
   const size_t gfloor = walls.size();
-  walls.push_back(plane("grid_floor", {0, 0, zg - hp, 0}, {0, 0, 1, 0}, pm));
+  walls.push_back(plane_wall("grid_floor", {0, 0, zg - hp, 0}, {0, 0, 1, 0}, pm));
   const size_t prot = walls.size();
-  walls.push_back(plane("protective_upper", {0, 0, zg + hp, 0}, {0, 0, 1, 0}, pm));
+  walls.push_back(plane_wall("protective_upper", {0, 0, zg + hp, 0}, {0, 0, 1, 0}, pm));
   const size_t top = walls.size();
-  walls.push_back(plane("top", {0, 0, tall, 0}, {0, 0, -1, 0}, wm));
+  walls.push_back(plane_wall("top", {0, 0, tall, 0}, {0, 0, -1, 0}, wm));
   walls[gfloor].active = walls[prot].active = walls[top].active = false;
 
-  const ClumpLibrary lib = read_clumps(k.library);
-  auto lib_ptr = std::make_shared<const ClumpLibrary>(lib);
-  const double mu = st.engine.table.get(am, am).mu;
-  const double rho_d = k.dry_density > 0 ? k.dry_density : 0.6 * k.solid_density;
-  auto fill_part = [=](Setup& s, const std::string& name, double z0, double z1, std::uint64_t seed, size_t lid_wall) {
-    const double solid = rho_d * A * (z1 - z0) / k.solid_density;
-    const double zr = z0 + solid / ((1 - k.porosity0) * A);
-    const auto r = prep::fill(s, *lib_ptr, k, {0, -W / 2, z0, 0}, {L, W / 2, zr, 0}, seed);
-    report_set(s.report, name + ".mass [kg]", r.mass);
-    report_set(s.report, name + ".clumps [-]", static_cast<double>(r.clumps));
-    report_set(s.report, name + ".initial_porosity [-]", r.porosity);
-    Wall& w = s.engine.walls[lid_wall];
-    w.active = true;
-    w.point.z = r.top + 1e-3;
-    prep::set_friction(s, am, mu * k.prep_mu_factor);
-    s.retime(name);
-  };
+  prep::Layered lay;
+  lay.lower_lo = lay.upper_lo = {0, -W / 2, 0, 0};
+  lay.lower_hi = lay.upper_hi = {L, W / 2, 0, 0};
+  lay.level = zg;
+  lay.gap = hp;
+  lay.top = H;
+  lay.lid = lid;
+  lay.top_plate = top;
+  lay.grid = static_cast<long>(g);
+  lay.grid_offset = offset;
+  lay.on_insert_off = {cover};
+  lay.on_insert_on = {gfloor, prot};
+  lay.removed = {lid, gfloor, prot};
+  prep::add_layered_stages(st, lay, k, std::make_shared<const ClumpLibrary>(read_clumps(k.library)), where);
 
-  Stage s1 = prep::settle("lower.deposit", k.deposit_time, 0.05, k.ubf);
-  s1.enter = [=](Setup& s) { fill_part(s, "lower", 0, zg - hp, static_cast<std::uint64_t>(k.seed), lid); };
-  st.stages.push_back(s1);
-  st.stages.push_back(prep::compact("lower.compact", lid, 0, A, "lower.mass [kg]", k));
-
-  Stage s3 = prep::settle("upper.deposit", k.deposit_time, 0.05, k.ubf);
-  s3.enter = [=](Setup& s) {
-    Wall& l = s.engine.walls[lid];
-    l.velocity = {};
-    report_set(s.report, "lower.lid_z [m]", l.point.z);
-    if (l.point.z > zg - hp + 1e-3)
-      fail(where, "dry_density", fmt::format("{:g}", k.dry_density),
-           fmt::format("the lower half could not be compacted to the grid level (the lid stopped at "
-                       "z = {:.1f} mm, above {:.1f} mm, reaching {:.0f} kg/m3): raise compact_cap or "
-                       "deposit_time, or lower dry_density",
-                       1e3 * l.point.z, 1e3 * (zg - hp), report_get(s.report, "lower.compact.dry_density [kg/m3]")));
-    s.engine.walls[cover].active = false;
-    s.engine.walls[gfloor].active = s.engine.walls[prot].active = true;
-    s.insert_grid(g, offset);
-    fill_part(s, "upper", zg + hp, H, static_cast<std::uint64_t>(k.seed) + 7919, top);
-  };
-  st.stages.push_back(s3);
-  st.stages.push_back(prep::compact("upper.compact", top, zg + hp, A, "upper.mass [kg]", k));
-
-  Stage s5 = prep::settle("walls.removed", k.settle_time, 0.05, k.ubf);
-  s5.enter = [=](Setup& s) {
-    for (size_t w : {lid, gfloor, prot})
-      s.engine.walls[w].active = false;
-    prep::set_friction(s, am, mu);
-    s.retime("walls.removed");
-  };
-  st.stages.push_back(s5);
-
-  const double sn = p.get_real("normal_stress"), tol = p.get_real("stress_tolerance");
-  const double gain = p.get_real("servo_gain"), vmax = p.get_real("servo_max_speed");
-  Stage s6;
-  s6.name = "normal.load";
-  s6.max_duration = k.settle_time + k.deposit_time;
-  s6.min_duration = 0.02;
-  s6.enter = [=](Setup& s) {
-    Wall& w = s.engine.walls[top];
-    w.servo = true;
-    w.servo_target = sn;
-    w.servo_area = A;
-    w.servo_gain = gain;
-    w.servo_max_speed = vmax;
-  };
-  auto plate_stress = [=](const Setup& s) {
-    const Wall& w = s.engine.walls[top];
-    return -dot(w.force, w.normal) / A;
-  };
-  s6.done = [=](const Setup& s) {
-    return std::abs(plate_stress(s) - sn) < tol * sn && s.engine.unbalanced_force_ratio() < k.ubf;
-  };
-  s6.leave = [=](Setup& s) {
-    const double m = report_get(s.report, "lower.mass [kg]") + report_get(s.report, "upper.mass [kg]");
-    prep::report_state(s, "specimen", 0, s.engine.walls[top].point.z, A, m, k.solid_density);
-    report_set(s.report, "specimen.plate_stress [Pa]", plate_stress(s));
-    report_set(s.report, "pull.plate_z0 [m]", s.engine.walls[top].point.z);
-  };
-  st.stages.push_back(s6);
+  prep::NormalLoad nl = prep::read_normal_load(p);
+  nl.plate = top;
+  nl.area = A;
+  nl.volume = [A](double z) { return A * z; };
+  st.stages.push_back(prep::normal_load(nl, k));
 
   const double v = p.get_real("pull_rate"), ramp = p.get_real("ramp"), dist = p.get_real("pull_distance");
   const double t_ramp = ramp > 0 ? 2 * ramp / v : 0;
-  auto clamp_force = [=](const Setup& s) { // pullout resistance: the grid's pull on the clamp, +x
-    double f = 0;
-    for (int c : clamp)
-      f += s.engine.p.force[s.engine.p.index_of[s.grids[g].first_id + c]].x;
-    return f;
-  };
-  auto clamp_disp = [=](const Setup& s) {
-    double d = 0;
-    for (int c : clamp)
-      d += s.grids[g].spec.spheres.pos[c][0] + s.grids[g].offset.x - s.engine.p.pos[s.engine.p.index_of[s.grids[g].first_id + c]].x;
-    return d / static_cast<double>(clamp.size());
-  };
+  auto clamp_f = [=](const Setup& s) { return clamp_force(s, g, clamp).x; }; // the resistance, +x
+  auto clamp_disp = [=](const Setup& s) { return -clamp_displacement(s, g, clamp).x; };
   const double pull_ms = p.get_real("pull_mass_scaling");
   const int gm = st.material_id(gr.material, where);
   Stage s7;
@@ -221,12 +133,8 @@ void build_pullout(Setup& st, const Scene& sc) {
   };
   s7.max_duration = t_ramp + (dist - std::min(ramp, dist)) / v;
   s7.control = [=](Setup& s, double t) {
-    const double vx = -v * (t_ramp > 0 ? std::min(1.0, (t + s.engine.dt) / t_ramp) : 1.0);
-    for (int c : clamp) {
-      V4& u = s.engine.p.vel[s.engine.p.index_of[s.grids[g].first_id + c]];
-      u = {vx, 0, 0, u.w};
-    }
-    const double f = clamp_force(s);
+    set_clamp_velocity(s, g, clamp, {-prep::ramp_speed(v, t_ramp, t + s.engine.dt), 0, 0, 0});
+    const double f = clamp_f(s);
     if (f > report_get(s.report, "pullout.peak_force [N]", -kInf)) {
       report_set(s.report, "pullout.peak_force [N]", f);
       report_set(s.report, "pullout.peak_force_per_m [N/m]", f / gw);
@@ -234,10 +142,7 @@ void build_pullout(Setup& st, const Scene& sc) {
     }
   };
   s7.leave = [=](Setup& s) {
-    for (int c : clamp) {
-      V4& u = s.engine.p.vel[s.engine.p.index_of[s.grids[g].first_id + c]];
-      u = {0, 0, 0, u.w};
-    }
+    set_clamp_velocity(s, g, clamp, {});
     report_set(s.report, "pull.rate [m/s]", v);
   };
   st.stages.push_back(s7);
@@ -246,11 +151,11 @@ void build_pullout(Setup& st, const Scene& sc) {
                      "plate.settlement [m]", "plate.stress [Pa]"};
   st.extra_row = [=](const Setup& s, std::vector<double>& r) {
     const bool in = s.grids[g].first_id >= 0;
-    const double f = in ? clamp_force(s) : 0;
+    const double f = in ? clamp_f(s) : 0;
     const double z0 = report_get(s.report, "pull.plate_z0 [m]");
     const Wall& w = s.engine.walls[top];
     r.insert(r.end(), {in ? clamp_disp(s) : 0.0, f, f / gw, std::isfinite(z0) ? z0 - w.point.z : 0.0,
-                       w.active ? plate_stress(s) : 0.0});
+                       w.active ? prep::plate_stress(s, top, A) : 0.0});
   };
 }
 

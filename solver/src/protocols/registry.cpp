@@ -10,10 +10,22 @@ const std::vector<Protocol>& protocols() {
        "single-rib (or multi-rib) tension, MD or CMD: force per rib and per metre against strain, J2% "
        "secant (ASTM D6637; seeds 002, 003)",
        build_rib_tension},
+      {"aperture-extension", declare_aperture_extension,
+       "two-aperture extension: held and pulled in MD at the middles of the end transverse ribs; "
+       "force, the middle transverse rib's upward curl hf, hf/d (seeds 000, 001)",
+       build_aperture_extension},
       {"pullout", declare_pullout,
        "pullout box with a front slot, servo normal stress on top, clamp pulled outside the box at a "
        "ramped then constant rate (seeds 000, 002, 003)",
        build_pullout},
+      {"direct-shear", declare_direct_shear,
+       "direct shear box, aggregate alone or a grid-aggregate interface: upper box fixed over a longer "
+       "lower box moved at a ramped then constant rate, servo normal stress on top (seed 001)",
+       build_direct_shear},
+      {"triaxial", declare_triaxial,
+       "repeated-load triaxial: a cylinder in a radial-only segmented membrane at the confining stress, a "
+       "haversine deviator on the top platen, permanent settlement per cycle, grid or none (seed 004)",
+       build_triaxial},
   };
   return p;
 }

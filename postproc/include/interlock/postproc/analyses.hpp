@@ -31,6 +31,7 @@ struct Options {
   int wall = 0, plate_body = -1;
   double height_bin = 0.01;
   std::string x_series, y_series;
+  std::string stage;        // curves: only the rows of this stage ("" = all)
   bool quiet = false;
 };
 

@@ -25,6 +25,7 @@ struct GridTags {
 struct Series {
   std::vector<std::string> names;
   std::vector<double> values; // rows x names
+  std::vector<std::string> stages; // names behind the "stage [-]" column (protocol runs)
   size_t rows() const { return names.empty() ? 0 : values.size() / names.size(); }
   std::vector<double> column(const std::string& name, const std::string& source) const;
 };

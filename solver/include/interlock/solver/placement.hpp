@@ -23,6 +23,8 @@ public:
   bool place_group(const std::vector<V4>& members, double bound, V4& centre, std::array<double, 4>& q,
                    int tries = 2000);
   void raise_top(double dz) { hi_.z += dz; } // grow the box upwards
+  // Restricts centres to the vertical cylinder of radius R about the box's axis (0: the box).
+  void set_cylinder(double R) { cyl_r_ = R; }
   const V4& lo() const { return lo_; }
   const V4& hi() const { return hi_; }
   std::mt19937_64& rng() { return rng_; }
@@ -36,6 +38,8 @@ private:
   double cell_;
   std::mt19937_64 rng_;
   std::unordered_map<long, std::vector<V4>> cells_;
+  double cyl_r_ = 0;
+  bool in_region(const V4& c, double bound) const;
 };
 
 std::array<double, 4> random_quaternion(std::mt19937_64& rng); // uniform on the rotations

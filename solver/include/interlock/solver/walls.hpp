@@ -45,4 +45,17 @@ struct Wall {
   bool touch(const V4& x, V4& n, double& overlap) const;
 };
 
+// A membrane (seed 004): rectangles on the faces of a regular prism of `segments` sides around
+// the cylinder of `radius` about the vertical axis through `centre` (its base), tangent at the
+// radius, in `layers` rows over `height`. Each moves along its inward normal only (radially)
+// under its own servo to `pressure` (servo on when `servo_on`). Named NAME.LAYER.SEGMENT.
+struct MembraneSpec {
+  std::string name;
+  V4 centre;
+  double radius = 0, height = 0, pressure = 0, gain = 0, max_speed = 0;
+  int layers = 1, segments = 12, material = 0;
+  bool servo_on = true;
+};
+void add_membrane(std::vector<Wall>& walls, const MembraneSpec& m);
+
 } // namespace interlock::solver

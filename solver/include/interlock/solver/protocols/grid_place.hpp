@@ -20,6 +20,13 @@ GridBox grid_box(const Specimen& s);
 // Tags as clamp exactly the spheres whose centre satisfies `in_clamp`; returns their indices.
 std::vector<int> set_clamp(Specimen& s, const std::function<bool(const Vec3&)>& in_clamp);
 
+// The clamp of grid `g` (indices into its specimen) once in the engine: the sum of the forces on
+// its spheres (the grid's pull on the clamp), their mean displacement from the inserted
+// position, and a prescribed velocity for all of them (angular velocity kept).
+V4 clamp_force(const Setup& st, size_t g, const std::vector<int>& clamp);
+V4 clamp_displacement(const Setup& st, size_t g, const std::vector<int>& clamp);
+void set_clamp_velocity(Setup& st, size_t g, const std::vector<int>& clamp, const V4& v);
+
 // Keeps only the spheres `keep` accepts, with the bonds between them (a specimen cut from a
 // roll, as a laboratory cuts a single rib).
 Specimen cut(const Specimen& s, const std::function<bool(size_t)>& keep);

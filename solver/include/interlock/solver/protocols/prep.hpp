@@ -38,9 +38,10 @@ struct FillResult {
   double solid_volume = 0, mass = 0, porosity = 0, top = 0; // m3, kg (undensity-scaled), -, m
 };
 // Fills the box [lo, hi] (clear of anything outside it) at `porosity`; when the bounding spheres
-// do not fit, the box grows upwards and the looser initial state is reported.
+// do not fit, the box grows upwards and the looser initial state is reported. With `radius` > 0
+// the region is the vertical cylinder of that radius about the box's axis.
 FillResult fill(Setup& st, const ClumpLibrary& lib, const SpecimenKeys& k, const V4& lo, const V4& hi,
-                std::uint64_t seed);
+                std::uint64_t seed, double radius = 0);
 
 double coordination_number(const Engine& e); // contacts per body (clump or free sphere), walls not counted
 double specimen_top(const Engine& e);        // top of the highest aggregate sphere, m
@@ -56,6 +57,9 @@ Stage compact(const std::string& name, size_t wall, double floor_z, double area,
 // Density, porosity, coordination number and height of the specimen under `top_z`.
 void report_state(Setup& st, const std::string& prefix, double floor_z, double top_z, double area,
                   double mass, double solid_density);
+// The same for a specimen of `height` filling `volume` (boxes of unequal plan).
+void report_state_volume(Setup& st, const std::string& prefix, double height, double volume, double mass,
+                         double solid_density);
 // Sets the friction of a material with itself (preparation with reduced friction, PFC practice).
 void set_friction(Setup& st, int material, double mu);
 

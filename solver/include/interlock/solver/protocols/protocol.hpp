@@ -27,5 +27,11 @@ void declare_rib_tension(ParamSet&);
 void build_rib_tension(Setup&, const Scene&);
 void declare_pullout(ParamSet&);
 void build_pullout(Setup&, const Scene&);
+void declare_direct_shear(ParamSet&);
+void build_direct_shear(Setup&, const Scene&);
+void declare_aperture_extension(ParamSet&);
+void build_aperture_extension(Setup&, const Scene&);
+void declare_triaxial(ParamSet&);
+void build_triaxial(Setup&, const Scene&);
 
 } // namespace interlock::solver

@@ -1,0 +1,47 @@
+#!/bin/sh
+# summary.sh OUT STRESS... : the table (summary.csv) and figure (direct-shear.png) of `make
+# direct-shear`: at each normal stress the peak shear stress of the aggregate alone (soil) and of
+# the grid-aggregate interface (grid), the shear strength coefficient a = tau(s-g)/tau(s), and
+# how much later the reinforced peak comes.
+set -e
+out=$1; shift
+csv=$out/summary.csv
+get() { awk -F, -v k="$2" '$1 == k { print $2 }' "$1"; }
+{
+  echo "normal_stress [kPa],peak_soil [Pa],peak_grid [Pa],a [-],s_peak_soil [mm],s_peak_grid [mm],peak_delay [mm],dry_density_soil [kg/m3],dry_density_grid [kg/m3],plate_stress_grid [Pa]"
+  for s in "$@"; do
+    rs=$out/soil-${s}kPa/report.csv; rg=$out/grid-${s}kPa/report.csv
+    ts=$(get $rs 'shear.peak_stress [Pa]'); tg=$(get $rg 'shear.peak_stress [Pa]')
+    ds=$(get $rs 'shear.displacement_at_peak [m]'); dg=$(get $rg 'shear.displacement_at_peak [m]')
+    awk -v s=$s -v ts=$ts -v tg=$tg -v ds=$ds -v dg=$dg -v rs="$(get $rs 'specimen.dry_density [kg/m3]')" \
+        -v rg="$(get $rg 'specimen.dry_density [kg/m3]')" -v pg="$(get $rg 'specimen.plate_stress [Pa]')" \
+      'BEGIN { printf "%s,%.6g,%.6g,%.4f,%.2f,%.2f,%.2f,%.1f,%.1f,%.6g\n", s, ts, tg, tg / ts, 1e3 * ds, 1e3 * dg, 1e3 * (dg - ds), rs, rg, pg }'
+  done
+} > "$csv.tmp"
+mv "$csv.tmp" "$csv"
+plot=""; plotv=""
+for s in "$@"; do
+  for k in soil grid; do
+    plot="$plot${plot:+, }'$out/$k-${s}kPa/stress.csv' using (1000*\$1):(\$2/1000) every ::1 with lines lw 2 title '$k $s kPa'"
+    plotv="$plotv${plotv:+, }'$out/$k-${s}kPa/vertical.csv' using (1000*\$1):(1000*\$2) every ::1 with lines lw 2 title '$k $s kPa'"
+  done
+done
+gnuplot <<GP
+set terminal pngcairo size 900,900 noenhanced
+set output '$out/direct-shear.png.tmp'
+set datafile separator ','
+set multiplot layout 2,1
+set key right bottom
+set grid
+set xlabel 'shear displacement [mm]'
+set ylabel 'shear stress [kPa]'
+set title 'direct shear: aggregate alone (soil) and grid-aggregate interface (grid)'
+plot $plot
+set ylabel 'vertical displacement of the top plate [mm] (dilation > 0)'
+set title ''
+plot $plotv
+unset multiplot
+GP
+mv "$out/direct-shear.png.tmp" "$out/direct-shear.png"
+column -s, -t "$csv"
+echo "direct-shear: wrote $csv and $out/direct-shear.png"

@@ -1,0 +1,148 @@
+#include "interlock/solver/protocols/layered.hpp"
+
+#include "interlock/core/error.hpp"
+
+#include <cmath>
+#include <fmt/format.h>
+#include <limits>
+
+namespace interlock::solver::prep {
+
+double plan_area(const V4& lo, const V4& hi) { return (hi.x - lo.x) * (hi.y - lo.y); }
+
+double plate_stress(const Setup& st, size_t plate, double area) {
+  const Wall& w = st.engine.walls[plate];
+  return -dot(w.force, w.normal) / area;
+}
+
+void declare_normal_load(ParamSet& p, const char* stress_default, const char* stress_doc) {
+  constexpr double inf = std::numeric_limits<double>::infinity();
+  p.real("normal_stress", stress_default, Dim::Stress, "kPa", 0, inf, true, stress_doc);
+  p.real("servo_gain", "2e-6", Dim::None, "", 0, inf, true, "top plate servo gain, m/s per Pa");
+  p.real("servo_max_speed", "0.05", Dim::None, "", 0, inf, true, "top plate servo speed limit, m/s");
+  p.real("stress_tolerance", "0.03", Dim::None, "", 0, 1, true,
+         "the loading stage ends when the plate stress is within this fraction of the target");
+}
+
+NormalLoad read_normal_load(const ParamSet& p) {
+  NormalLoad n;
+  n.stress = p.get_real("normal_stress");
+  n.tolerance = p.get_real("stress_tolerance");
+  n.gain = p.get_real("servo_gain");
+  n.max_speed = p.get_real("servo_max_speed");
+  return n;
+}
+
+Stage normal_load(const NormalLoad& n, const SpecimenKeys& k) {
+  Stage s;
+  s.name = "normal.load";
+  s.max_duration = k.settle_time + k.deposit_time;
+  s.min_duration = 0.02;
+  s.enter = [=](Setup& st) {
+    Wall& w = st.engine.walls[n.plate];
+    w.servo = true;
+    w.servo_target = n.stress;
+    w.servo_area = n.area;
+    w.servo_gain = n.gain;
+    w.servo_max_speed = n.max_speed;
+  };
+  s.done = [=](const Setup& st) {
+    return std::abs(plate_stress(st, n.plate, n.area) - n.stress) < n.tolerance * n.stress &&
+           st.engine.unbalanced_force_ratio() < k.ubf;
+  };
+  s.leave = [=](Setup& st) {
+    const double m = report_get(st.report, "lower.mass [kg]") + report_get(st.report, "upper.mass [kg]");
+    const double z = st.engine.walls[n.plate].point.z;
+    report_state_volume(st, "specimen", z, n.volume(z), m, k.solid_density);
+    report_set(st.report, "specimen.plate_stress [Pa]", plate_stress(st, n.plate, n.area));
+    report_set(st.report, "pull.plate_z0 [m]", z);
+  };
+  return s;
+}
+
+Wall plane_wall(const std::string& name, const V4& point, const V4& normal, int material) {
+  Wall w;
+  w.name = name;
+  w.point = point;
+  w.normal = normal;
+  w.material = material;
+  return w;
+}
+
+Wall rect_wall(const std::string& name, const V4& centre, const V4& normal, const V4& u, double half_u,
+               double half_v, int material) {
+  Wall w = plane_wall(name, centre, normal, material);
+  w.u = u;
+  w.v = cross(normal, u);
+  w.half_u = half_u;
+  w.half_v = half_v;
+  return w;
+}
+
+void add_layered_stages(Setup& st, const Layered& l, const SpecimenKeys& k,
+                        std::shared_ptr<const ClumpLibrary> lib, const std::string& where) {
+  const int am = st.material_id(k.agg_material, where);
+  const double mu = st.engine.table.get(am, am).mu;
+  const double rho_d = k.dry_density > 0 ? k.dry_density : 0.6 * k.solid_density;
+  const double z_low = l.level - l.gap, z_up = l.level + l.gap;
+  constexpr double pi = 3.14159265358979323846;
+  auto area = [=](const V4& lo, const V4& hi) { return l.radius > 0 ? pi * l.radius * l.radius : plan_area(lo, hi); };
+  auto fill_part = [=](Setup& s, const std::string& name, V4 lo, V4 hi, std::uint64_t seed, size_t plate) {
+    const double A = area(lo, hi);
+    const double solid = rho_d * A * (hi.z - lo.z) / k.solid_density;
+    hi.z = lo.z + solid / ((1 - k.porosity0) * A);
+    const auto r = fill(s, *lib, k, lo, hi, seed, l.radius);
+    report_set(s.report, name + ".mass [kg]", r.mass);
+    report_set(s.report, name + ".clumps [-]", static_cast<double>(r.clumps));
+    report_set(s.report, name + ".initial_porosity [-]", r.porosity);
+    Wall& w = s.engine.walls[plate];
+    w.active = true;
+    w.point.z = r.top + 1e-3;
+    set_friction(s, am, mu * k.prep_mu_factor);
+    s.retime(name);
+  };
+  V4 lo1 = l.lower_lo, hi1 = l.lower_hi, lo2 = l.upper_lo, hi2 = l.upper_hi;
+  lo1.z = 0;
+  hi1.z = z_low;
+  lo2.z = z_up;
+  hi2.z = l.top;
+  const auto seed = static_cast<std::uint64_t>(k.seed);
+
+  Stage s1 = settle("lower.deposit", k.deposit_time, 0.05, k.ubf);
+  s1.enter = [=](Setup& s) { fill_part(s, "lower", lo1, hi1, seed, l.lid); };
+  st.stages.push_back(s1);
+  st.stages.push_back(compact("lower.compact", l.lid, 0, area(lo1, hi1), "lower.mass [kg]", k));
+
+  Stage s3 = settle("upper.deposit", k.deposit_time, 0.05, k.ubf);
+  s3.enter = [=](Setup& s) {
+    Wall& lid = s.engine.walls[l.lid];
+    lid.velocity = {};
+    report_set(s.report, "lower.lid_z [m]", lid.point.z);
+    if (lid.point.z > z_low + 1e-3)
+      fail(where, "dry_density", fmt::format("{:g}", k.dry_density),
+           fmt::format("the lower layer could not be compacted to the interface (the lid stopped at "
+                       "z = {:.1f} mm, above {:.1f} mm, reaching {:.0f} kg/m3): raise compact_cap or "
+                       "deposit_time, or lower dry_density",
+                       1e3 * lid.point.z, 1e3 * z_low, report_get(s.report, "lower.compact.dry_density [kg/m3]")));
+    for (size_t w : l.on_insert_off)
+      s.engine.walls[w].active = false;
+    for (size_t w : l.on_insert_on)
+      s.engine.walls[w].active = true;
+    if (l.grid >= 0)
+      s.insert_grid(static_cast<size_t>(l.grid), l.grid_offset);
+    fill_part(s, "upper", lo2, hi2, seed + 7919, l.top_plate);
+  };
+  st.stages.push_back(s3);
+  st.stages.push_back(compact("upper.compact", l.top_plate, z_up, area(lo2, hi2), "upper.mass [kg]", k));
+
+  Stage s5 = settle("walls.removed", k.settle_time, 0.05, k.ubf);
+  s5.enter = [=](Setup& s) {
+    for (size_t w : l.removed)
+      s.engine.walls[w].active = false;
+    set_friction(s, am, mu);
+    s.retime("walls.removed");
+  };
+  st.stages.push_back(s5);
+}
+
+} // namespace interlock::solver::prep

@@ -1,0 +1,210 @@
+// Repeated-load triaxial (seed 004): a cylinder `radius` x `height` on a rigid base, confined by
+// a membrane of rigid segments (`layers` x `segments`) that move radially only, each servoed to
+// the confining stress, and loaded by a top platen servoed to the confining stress plus a
+// haversine deviator (`load_time` of load, `rest_time` of rest) for `cycles` cycles; a grid at
+// `grid_level` or none. The specimen is built in two layers around the grid level as in the
+// pullout (protocols/layered); a mould above the membrane holds the loose fill and goes after
+// compaction. Reports the permanent settlement and axial strain at the end of every cycle.
+#include "interlock/solver/protocols/grid_place.hpp"
+#include "interlock/solver/protocols/layered.hpp"
+#include "interlock/solver/protocols/protocol.hpp"
+
+#include "interlock/core/error.hpp"
+
+#include <cmath>
+#include <fmt/format.h>
+#include <limits>
+
+namespace interlock::solver {
+namespace {
+constexpr double kInf = std::numeric_limits<double>::infinity();
+constexpr double kPi = 3.14159265358979323846;
+} // namespace
+
+void declare_triaxial(ParamSet& p) {
+  prep::declare_specimen(p);
+  p.text("grid", "", "the [grid.NAME] at grid_level, cut to a disc inside the membrane (empty: the scene's only "
+                     "grid; \"none\" or no grid section: unreinforced)");
+  p.text("protective_material", "wall", "material of the two protective walls around the grid");
+  p.text("membrane_material", "membrane", "material of the membrane segments (seed 004: frictionless against ballast)");
+  p.real("radius", "152.5", Dim::Length, "mm", 0, kInf, true, "specimen radius (seed 004: 305 mm diameter)");
+  p.real("height", "610", Dim::Length, "mm", 0, kInf, true, "specimen height (seed 004: 610 mm)");
+  p.integer("layers", 8, 1, 1000, "membrane segment layers along the height (seed 004: 8)");
+  p.integer("segments", 12, 3, 1000, "membrane segments around the circumference (seed 004: 12)");
+  p.real("grid_level", "0.5", Dim::None, "", 0.1, 0.9, false, "grid height as a fraction of the specimen height");
+  p.real("protective_gap", "1", Dim::Length, "mm", 0, kInf, false, "clearance between the grid and the protective walls");
+  p.real("grid_clearance", "5", Dim::Length, "mm", 0, kInf, false, "the grid is cut to a disc this much inside the membrane");
+  p.real("confining_stress", "34.5", Dim::Stress, "kPa", 0, kInf, true, "confining stress of the membrane (seed 004: 34.5 kPa)");
+  p.real("membrane_gain", "1e-6", Dim::None, "", 0, kInf, true, "membrane segment servo gain, m/s per Pa");
+  p.real("membrane_max_speed", "0.05", Dim::None, "", 0, kInf, true, "membrane segment servo speed limit, m/s");
+  p.real("deviator", "172.3", Dim::Stress, "kPa", 0, kInf, true, "haversine deviator stress amplitude (seed 004: 172.3 kPa)");
+  p.real("load_time", "0.4", Dim::Time, "s", 0, kInf, true, "haversine load pulse duration (seed 004: 0.4 s)");
+  p.real("rest_time", "0.6", Dim::Time, "s", 0, kInf, false, "rest between pulses (seed 004: 0.6 s)");
+  p.integer("cycles", 20, 1, 1000000, "load cycles (seed 004: 100 in DEM, 10,000 in the laboratory)");
+  p.real("platen_gain", "4e-6", Dim::None, "", 0, kInf, true, "top platen servo gain, m/s per Pa");
+  p.real("platen_max_speed", "0.1", Dim::None, "", 0, kInf, true, "top platen servo speed limit, m/s");
+  p.real("stress_tolerance", "0.05", Dim::None, "", 0, 1, true,
+         "confinement ends when the platen and the mean membrane stress are within this fraction of the target");
+}
+
+void build_triaxial(Setup& st, const Scene& sc) {
+  const ParamSet& p = sc.protocol_params;
+  const std::string where = sc.path + " [protocol]";
+  const prep::SpecimenKeys k = prep::read_specimen_keys(st, sc);
+  const double R = p.get_real("radius"), H = p.get_real("height"), zg = p.get_real("grid_level") * H;
+  if (k.grading.dmax() > R)
+    fail(where, "d50", p.value_text("d50"), fmt::format("the largest particles are wider than the radius {:.0f} mm", 1e3 * R));
+  const std::string gname = p.get_text("grid");
+  const bool reinforced = gname != "none" && !st.grids.empty();
+  long g = -1;
+  double hp = 0;
+  V4 offset;
+  if (reinforced) {
+    g = static_cast<long>(grid_index(st, gname, where));
+    GridRecord& gr = st.grids[static_cast<size_t>(g)];
+    const GridBox box = grid_box(gr.spec);
+    offset = {-0.5 * (box.lo[0] + box.hi[0]), -0.5 * (box.lo[1] + box.hi[1]), zg - 0.5 * (box.lo[2] + box.hi[2]), 0};
+    const double rc = R - p.get_real("grid_clearance");
+    gr.spec = cut(gr.spec, [&](size_t i) {
+      const auto& x = gr.spec.spheres.pos[i];
+      return std::hypot(x[0] + offset.x, x[1] + offset.y) + gr.spec.spheres.radius[i] < rc;
+    });
+    if (gr.spec.spheres.size() == 0)
+      fail(where, "grid_clearance", p.value_text("grid_clearance"), "the disc cut from the grid is empty");
+    if (std::min(box.hi[0] - box.lo[0], box.hi[1] - box.lo[1]) < 2 * rc)
+      fail(where, "radius", p.value_text("radius"),
+           fmt::format("wider than the grid ({:.0f} x {:.0f} mm): generate more apertures", 1e3 * (box.hi[0] - box.lo[0]),
+                       1e3 * (box.hi[1] - box.lo[1])));
+    hp = 0.5 * (box.hi[2] - box.lo[2]) + p.get_real("protective_gap");
+  }
+
+  const int wm = st.material_id(k.wall_material, where), pm = st.material_id(p.get_text("protective_material"), where);
+  const int mm = st.material_id(p.get_text("membrane_material"), where);
+  auto& walls = st.engine.walls;
+  walls.push_back(prep::plane_wall("base", {0, 0, 0, 0}, {0, 0, 1, 0}, wm));
+  const double sc_ = p.get_real("confining_stress");
+  MembraneSpec ms;
+  ms.name = "membrane";
+  ms.radius = R;
+  ms.height = H;
+  ms.layers = static_cast<int>(p.get_int("layers"));
+  ms.segments = static_cast<int>(p.get_int("segments"));
+  ms.material = mm;
+  ms.pressure = sc_;
+  ms.gain = p.get_real("membrane_gain");
+  ms.max_speed = p.get_real("membrane_max_speed");
+  ms.servo_on = false; // held during the preparation
+  const size_t mem0 = walls.size();
+  add_membrane(walls, ms);
+  const size_t mem1 = walls.size();
+  MembraneSpec mould = ms;
+  mould.name = "mould";
+  mould.centre = {0, 0, H, 0};
+  mould.height = 2 * H;
+  mould.layers = 1;
+  add_membrane(walls, mould);
+  const size_t mould1 = walls.size();
+  const double tall = 3 * H;
+  const size_t lid = walls.size();
+  walls.push_back(prep::plane_wall("lid", {0, 0, tall, 0}, {0, 0, -1, 0}, pm));
+  const size_t gfloor = walls.size();
+  walls.push_back(prep::plane_wall("grid_floor", {0, 0, zg - hp, 0}, {0, 0, 1, 0}, pm));
+  const size_t prot = walls.size();
+  walls.push_back(prep::plane_wall("protective_upper", {0, 0, zg + hp, 0}, {0, 0, 1, 0}, pm));
+  const size_t top = walls.size();
+  walls.push_back(prep::plane_wall("platen", {0, 0, tall, 0}, {0, 0, -1, 0}, wm));
+  walls[gfloor].active = walls[prot].active = walls[top].active = false;
+
+  prep::Layered lay;
+  lay.lower_lo = lay.upper_lo = {-R, -R, 0, 0};
+  lay.lower_hi = lay.upper_hi = {R, R, 0, 0};
+  lay.radius = R;
+  lay.level = zg;
+  lay.gap = hp;
+  lay.top = H;
+  lay.lid = lid;
+  lay.top_plate = top;
+  lay.grid = g;
+  lay.grid_offset = offset;
+  lay.on_insert_on = {gfloor, prot};
+  lay.removed = {lid, gfloor, prot};
+  for (size_t w = mem1; w < mould1; ++w)
+    lay.removed.push_back(w);
+  prep::add_layered_stages(st, lay, k, std::make_shared<const ClumpLibrary>(read_clumps(k.library)), where);
+
+  const double A = kPi * R * R, tol = p.get_real("stress_tolerance");
+  auto radial = [=](const Setup& s) { // mean membrane stress
+    double sum = 0;
+    for (size_t w = mem0; w < mem1; ++w)
+      sum += -dot(s.engine.walls[w].force, s.engine.walls[w].normal) / s.engine.walls[w].servo_area;
+    return sum / static_cast<double>(mem1 - mem0);
+  };
+  const double pg = p.get_real("platen_gain"), pv = p.get_real("platen_max_speed");
+  Stage conf;
+  conf.name = "confine";
+  conf.max_duration = k.settle_time + k.deposit_time;
+  conf.min_duration = 0.02;
+  conf.enter = [=](Setup& s) {
+    for (size_t w = mem0; w < mem1; ++w)
+      s.engine.walls[w].servo = true;
+    Wall& t = s.engine.walls[top];
+    t.servo = true;
+    t.servo_target = sc_;
+    t.servo_area = A;
+    t.servo_gain = pg;
+    t.servo_max_speed = pv;
+  };
+  conf.done = [=](const Setup& s) {
+    return std::abs(prep::plate_stress(s, top, A) - sc_) < tol * sc_ && std::abs(radial(s) - sc_) < tol * sc_ &&
+           s.engine.unbalanced_force_ratio() < k.ubf;
+  };
+  conf.leave = [=](Setup& s) {
+    const double z = s.engine.walls[top].point.z;
+    const double m = report_get(s.report, "lower.mass [kg]") + report_get(s.report, "upper.mass [kg]");
+    prep::report_state(s, "specimen", 0, z, A, m, k.solid_density);
+    report_set(s.report, "specimen.platen_stress [Pa]", prep::plate_stress(s, top, A));
+    report_set(s.report, "specimen.radial_stress [Pa]", radial(s));
+    report_set(s.report, "cycles.platen_z0 [m]", z);
+  };
+  st.stages.push_back(conf);
+
+  const double q = p.get_real("deviator"), tl = p.get_real("load_time"), tr = p.get_real("rest_time");
+  const long n = p.get_int("cycles");
+  auto target_q = [=](double t) { return t < tl ? 0.5 * q * (1 - std::cos(2 * kPi * t / tl)) : 0.0; };
+  for (long c = 1; c <= n; ++c) {
+    Stage cy;
+    cy.name = fmt::format("cycle.{}", c);
+    cy.max_duration = tl + tr;
+    cy.control = [=](Setup& s, double t) {
+      s.engine.walls[top].servo_target = sc_ + target_q(t + s.engine.dt);
+      const double dq = prep::plate_stress(s, top, A) - radial(s);
+      if (dq > report_get(s.report, "cycles.peak_deviator [Pa]", -kInf))
+        report_set(s.report, "cycles.peak_deviator [Pa]", dq);
+    };
+    cy.leave = [=](Setup& s) {
+      const double set = report_get(s.report, "cycles.platen_z0 [m]") - s.engine.walls[top].point.z;
+      const double h0 = report_get(s.report, "specimen.height [m]");
+      report_set(s.report, fmt::format("cycle.{}.settlement [m]", c), set);
+      report_set(s.report, fmt::format("cycle.{}.permanent_strain [-]", c), set / h0);
+      report_set(s.report, "cycles.final_settlement [m]", set);
+      report_set(s.report, "cycles.done [-]", static_cast<double>(c));
+    };
+    st.stages.push_back(cy);
+  }
+  report_set(st.report, "triaxial.reinforced [-]", g >= 0 ? 1 : 0);
+
+  st.extra_series = {"triaxial.settlement [m]", "triaxial.axial_strain [-]", "triaxial.deviator [Pa]",
+                     "triaxial.deviator_target [Pa]", "triaxial.radial_stress [Pa]", "triaxial.cycle [-]"};
+  st.extra_row = [=](const Setup& s, std::vector<double>& r) {
+    const double z0 = report_get(s.report, "cycles.platen_z0 [m]"), h0 = report_get(s.report, "specimen.height [m]");
+    const Wall& w = s.engine.walls[top];
+    const bool cycling = std::isfinite(z0);
+    const double set = cycling ? z0 - w.point.z : 0.0;
+    const double done = report_get(s.report, "cycles.done [-]", 0);
+    const double target = w.active && w.servo ? w.servo_target - sc_ : 0.0;
+    r.insert(r.end(), {set, cycling ? set / h0 : 0.0, w.active ? prep::plate_stress(s, top, A) - radial(s) : 0.0,
+                       target, radial(s), cycling ? done + 1 : 0.0});
+  };
+}
+
+} // namespace interlock::solver

@@ -1,0 +1,109 @@
+// The direct shear protocol from the solver's command line, reduced to seconds: a small box of
+// balls, with and without a grid at the shear plane; every stage, the servo, the sign of the
+// shear stress, the grid's tension, mass kept; bad geometry refused.
+#include "protocol_helpers.hpp"
+#include "run_helpers.hpp"
+
+#include <catch2/catch.hpp>
+#include <cmath>
+
+namespace fs = std::filesystem;
+using Catch::Matchers::Contains;
+
+namespace {
+
+std::string shear_scene(const std::string& name, const std::string& grid, const std::string& lib,
+                        const std::string& extra = "") {
+  const auto path = cli_dir() / name;
+  std::ofstream(path) << granular_head("6e2 MPa") << R"([grid.g]
+file = ")" << grid << R"("
+[protocol]
+test = "direct-shear"
+library = ")" << lib << R"("
+upper_length = "100 mm"
+lower_length = "120 mm"
+width = "100 mm"
+upper_height = "50 mm"
+lower_height = "50 mm"
+d50 = "20 mm"
+cu = 1.3
+dry_density = 1250
+porosity0 = 0.5
+deposit_time = "0.12 s"
+settle_time = "0.2 s"
+ubf = 0.3
+servo_gain = 4e-6
+compact_speed = 0.5
+prep_mu_factor = 0.1
+normal_stress = "25 kPa"
+stress_tolerance = 0.1
+shear_rate = "10 mm"
+ramp = "0.3 mm"
+shear_distance = "2 mm"
+)" << extra;
+  return path.string();
+}
+
+} // namespace
+
+TEST_CASE("direct shear, reduced: the aggregate alone and with a grid, every stage, servo, signs, mass", "[verification][protocol]") {
+  const auto grid = preset_grid("seed001-biaxial40", "shear_grid.h5", "2", "2");
+  const auto lib = ball_library();
+  for (const bool reinforced : {false, true}) {
+    INFO((reinforced ? "with the grid" : "aggregate alone"));
+    const auto out = (cli_dir() / (reinforced ? "shear_grid_run.h5" : "shear_soil_run.h5")).string();
+    const Run r = solver(shear_scene(reinforced ? "shear_g.toml" : "shear_s.toml", grid, lib,
+                                     reinforced ? "" : "grid = \"none\"\n") + " -q -o " + out);
+    INFO(r.err);
+    REQUIRE(r.code == 0);
+    REQUIRE(fs::exists(out));
+    const auto stage = column(out, "stage [-]");
+    CHECK(stage.back() == 6);
+    CHECK(report_value(out, "lower.compact.target_reached [-]") == 1);
+    CHECK(report_value(out, "upper.compact.target_reached [-]") == 1);
+    CHECK(report_value(out, "shear.reinforced [-]") == (reinforced ? 1 : 0));
+    // The servo holds the normal stress through the shear.
+    CHECK(report_value(out, "specimen.plate_stress [Pa]") == Approx(25e3).epsilon(0.1));
+    const auto ps = column(out, "plate.stress [Pa]"), tau = column(out, "shear.stress [Pa]");
+    const auto s = column(out, "shear.displacement [m]"), tg = column(out, "grid.clamp_force [N]");
+    double tmean = 0, gmean = 0, psmean = 0;
+    int n = 0;
+    for (size_t k = 0; k < tau.size(); ++k) {
+      CHECK(std::isfinite(tau[k]));
+      if (stage[k] == 6) {
+        tmean += tau[k];
+        gmean += tg[k];
+        psmean += ps[k];
+        ++n;
+      }
+    }
+    REQUIRE(n > 3);
+    CHECK(psmean / n == Approx(25e3).epsilon(0.25));
+    // The lower box moved the stated distance; the upper box resists it (positive shear stress,
+    // a fraction of the normal stress); the grid is in tension at its clamp only with a grid.
+    CHECK(s.back() == Approx(2e-3).epsilon(1e-3));
+    CHECK(tmean / n > 0);
+    CHECK(tmean / n < 25e3 * 1.5);
+    if (reinforced)
+      CHECK(gmean / n > 0);
+    else
+      CHECK(gmean == 0);
+    CHECK(report_value(out, "shear.peak_stress [Pa]") > 0);
+    check_clumps_inside(out, -0.01, 0.13, 0.05, 0.2);
+  }
+}
+
+TEST_CASE("direct shear: a grid too long for the box, or a shear beyond the overhang, is refused", "[protocol][errors]") {
+  const auto lib = ball_library();
+  const auto out = (cli_dir() / "shear_bad.h5").string();
+  const auto longg = preset_grid("seed001-biaxial40", "shear_long.h5", "4", "2");
+  Run r = solver(shear_scene("shear_long.toml", longg, lib) + " -q -o " + out);
+  CHECK(r.code != 0);
+  CHECK_THAT(r.err, Contains("lower_length"));
+  const auto grid = preset_grid("seed001-biaxial40", "shear_ok.h5", "2", "2");
+  r = solver(shear_scene("shear_far.toml", grid, lib) + " -q -o " + out + " --set protocol.shear_distance=15mm");
+  CHECK(r.code != 0);
+  CHECK_THAT(r.err, Contains("shear_distance"));
+  CHECK_THAT(r.err, Contains("overhang"));
+  CHECK_FALSE(fs::exists(out));
+}
