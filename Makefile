@@ -16,7 +16,7 @@ SUDO := $(shell [ "$$(id -u)" = 0 ] || echo sudo)
 STAMP := $(BUILD)/.deps-ok
 
 .PHONY: deps configure build test demo bench clean rib-tension pullout direct-shear shear-run \
-  aperture-extension triaxial triaxial-run
+  aperture-extension triaxial triaxial-run pullout-ballast
 
 # Laboratory tests (docs/protocols.md). SIZE=small (default, minutes) or paper (seed dimensions).
 SIZE      ?= small
@@ -46,13 +46,20 @@ EXT_SIZE_paper = --set run.density_scaling=1e2
 # Triaxial: GRID on the command line applies; otherwise seed 004's rectangular grid. CONFINING in kPa.
 TRI_GRID = $(if $(filter command line,$(origin GRID)),$(GRID),seed004-rect46x64)
 CONFINING ?= 34.5
-CYCLES_small = 16
+CYCLES_small = 12
 CYCLES_paper = 100
 TRI_SIZE_small = examples/06-triaxial/scene.toml
 TRI_SIZE_paper = examples/06-triaxial/scene.toml --set protocol.radius=152.5mm --set protocol.height=610mm \
   --set protocol.d50=40mm
 TRI_APERTURES_small = 4x3
 TRI_APERTURES_paper = 8x6
+# Pullout in ballast: the triangular and the square grid of seed 003 in the same box.
+BALLAST_GRIDS ?= seed003-triangular75 seed003-square65
+BALLAST_SIZE_small = examples/07-pullout-ballast/scene.toml
+BALLAST_SIZE_paper = examples/07-pullout-ballast/scene.toml --set protocol.length=600mm --set protocol.width=400mm \
+  --set protocol.height=400mm --set protocol.pull_distance=50mm
+BALLAST_GRID_small = --length 210 --width 190
+BALLAST_GRID_paper = --length 480 --width 390
 RIB_SIZE_small = --set run.density_scaling=100
 RIB_SIZE_paper = --set run.density_scaling=1
 
@@ -121,7 +128,7 @@ $(OUT)/pullout/%kPa/report.csv: $(OUT)/pullout/inputs.stamp
 	$(BUILD)/solver/solver $(PULL_SIZE_$(SIZE)) -o $(OUT)/pullout/$*kPa/run.h5 -q \
 	  --set grid.g.file=$(OUT)/pullout/grid.h5 --set protocol.library=$(OUT)/pullout/clumps.h5 \
 	  --set protocol.normal_stress=$*kPa --threads $(PULL_THREADS) --vtk $(OUT)/pullout/$*kPa/vtk
-	$(BUILD)/postproc/postproc curves $(OUT)/pullout/$*kPa/run.h5 --x pullout.displacement --y pullout.force_per_m \
+	$(BUILD)/postproc/postproc curves $(OUT)/pullout/$*kPa/run.h5 --stage pull --x pullout.displacement --y pullout.force_per_m \
 	  -o $(OUT)/pullout/$*kPa -q
 	$(BUILD)/postproc/postproc report $(OUT)/pullout/$*kPa/run.h5 -o $(OUT)/pullout/$*kPa -q
 
@@ -155,6 +162,27 @@ shear-run:
 	$(BUILD)/postproc/postproc curves $(RUN)/run.h5 --stage shear --x shear.displacement --y shear.vertical -o $(RUN) -q
 	mv $(RUN)/curve.csv $(RUN)/vertical.csv && mv $(RUN)/curve.png $(RUN)/vertical.png
 	$(BUILD)/postproc/postproc report $(RUN)/run.h5 -o $(RUN) -q
+
+# Pullout in ballast, one run per grid (independent jobs under make -j2), then the comparison.
+pullout-ballast: $(foreach g,$(BALLAST_GRIDS),$(OUT)/pullout-ballast/$(g)/report.csv)
+	@examples/07-pullout-ballast/summary.sh $(OUT)/pullout-ballast $(BALLAST_GRIDS)
+
+$(OUT)/pullout-ballast/clumps.h5: | build
+	@[ -n "$(BALLAST_SIZE_$(SIZE))" ] || { echo "SIZE must be small or paper, not '$(SIZE)'"; exit 2; }
+	@mkdir -p $(OUT)/pullout-ballast
+	$(BUILD)/clumpgen/clumpgen synth --count 6 --seed 1 -o $(OUT)/pullout-ballast/ballast -q
+	$(BUILD)/clumpgen/clumpgen $(OUT)/pullout-ballast/ballast --ev 0.3 -o $@ -q
+
+$(OUT)/pullout-ballast/%/report.csv: $(OUT)/pullout-ballast/clumps.h5
+	@mkdir -p $(OUT)/pullout-ballast/$*
+	$(BUILD)/gridgen/gridgen --preset $* $(BALLAST_GRID_$(SIZE)) --clamp-length 30 --trim-transverse back \
+	  -o $(OUT)/pullout-ballast/$*/grid.h5 --png $(OUT)/pullout-ballast/$*/grid.png -q
+	$(BUILD)/solver/solver $(BALLAST_SIZE_$(SIZE)) -o $(OUT)/pullout-ballast/$*/run.h5 -q --threads 1 \
+	  --set grid.g.file=$(OUT)/pullout-ballast/$*/grid.h5 --set protocol.library=$(OUT)/pullout-ballast/clumps.h5 \
+	  --vtk $(OUT)/pullout-ballast/$*/vtk
+	$(BUILD)/postproc/postproc curves $(OUT)/pullout-ballast/$*/run.h5 --stage pull --x pullout.displacement \
+	  --y pullout.force_per_m -o $(OUT)/pullout-ballast/$* -q
+	$(BUILD)/postproc/postproc report $(OUT)/pullout-ballast/$*/run.h5 -o $(OUT)/pullout-ballast/$* -q
 
 # Two-aperture extension: one run of a 2 x 1 aperture specimen.
 aperture-extension: build
