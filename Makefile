@@ -58,7 +58,7 @@ BALLAST_GRIDS ?= seed003-triangular75 seed003-square65
 BALLAST_SIZE_small = examples/07-pullout-ballast/scene.toml
 BALLAST_SIZE_paper = examples/07-pullout-ballast/scene.toml --set protocol.length=600mm --set protocol.width=400mm \
   --set protocol.height=400mm --set protocol.pull_distance=50mm
-BALLAST_GRID_small = --length 210 --width 190
+BALLAST_GRID_small = --length 210 --width 190 --layers 1 --junction-extra 0
 BALLAST_GRID_paper = --length 480 --width 390
 RIB_SIZE_small = --set run.density_scaling=100
 RIB_SIZE_paper = --set run.density_scaling=1
