@@ -122,7 +122,7 @@ void build_aperture_extension(Setup& st, const Scene& sc) {
     su.retime("pull");
   };
   s.control = [=](Setup& su, double t) {
-    set_clamp_velocity(su, g, moving, {prep::ramp_speed(v, t_ramp, t + su.engine.dt), 0, 0, 0});
+    set_clamp_velocity(su, g, moving, {ramp_speed(v, t_ramp, t + su.engine.dt), 0, 0, 0});
     const double f = force(su);
     auto& R = su.report;
     if (f >= fr && !std::isfinite(report_get(R, "extension.rise [m]"))) {

@@ -163,7 +163,7 @@ void build_direct_shear(Setup& st, const Scene& sc) {
   sh.max_duration = t_ramp + (dist - std::min(ramp, dist)) / v;
   sh.enter = [=](Setup& s) { report_set(s.report, "shear.smoothed_force [N]", 0); };
   sh.control = [=](Setup& s, double t) {
-    const V4 u{prep::ramp_speed(v, t_ramp, t + s.engine.dt), 0, 0, 0};
+    const V4 u{ramp_speed(v, t_ramp, t + s.engine.dt), 0, 0, 0};
     for (size_t w = lower0; w < lower1; ++w)
       s.engine.walls[w].velocity = u;
     if (g >= 0)

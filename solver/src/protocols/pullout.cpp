@@ -133,7 +133,7 @@ void build_pullout(Setup& st, const Scene& sc) {
   };
   s7.max_duration = t_ramp + (dist - std::min(ramp, dist)) / v;
   s7.control = [=](Setup& s, double t) {
-    set_clamp_velocity(s, g, clamp, {-prep::ramp_speed(v, t_ramp, t + s.engine.dt), 0, 0, 0});
+    set_clamp_velocity(s, g, clamp, {-ramp_speed(v, t_ramp, t + s.engine.dt), 0, 0, 0});
     const double f = clamp_f(s);
     if (f > report_get(s.report, "pullout.peak_force [N]", -kInf)) {
       report_set(s.report, "pullout.peak_force [N]", f);

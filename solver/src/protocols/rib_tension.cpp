@@ -109,11 +109,8 @@ void build_rib_tension(Setup& st, const Scene& sc) {
     su.retime("pull");
   };
   s.control = [=](Setup& su, double t) {
-    const double vv = v * std::min(1.0, (t + su.engine.dt) / t_ramp);
-    for (int c : moving) {
-      V4& u = su.engine.p.vel[su.engine.p.index_of[su.grids[g].first_id + c]];
-      u = {ax == 0 ? vv : 0.0, ax == 1 ? vv : 0.0, 0, u.w};
-    }
+    const double vv = ramp_speed(v, t_ramp, t + su.engine.dt);
+    set_clamp_velocity(su, g, moving, {ax == 0 ? vv : 0.0, ax == 1 ? vv : 0.0, 0, 0});
     const double f = force(su) / ribs, e = strain(su);
     auto& R = su.report;
     if (f > report_get(R, "tension.peak_force_per_rib [N]", -kInf)) {

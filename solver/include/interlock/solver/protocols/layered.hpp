@@ -33,8 +33,6 @@ void add_layered_stages(Setup& st, const Layered& l, const SpecimenKeys& k,
 
 double plan_area(const V4& lo, const V4& hi);
 
-// A loading speed rising linearly from zero over `t_ramp` (0: at once), then constant.
-inline double ramp_speed(double v, double t_ramp, double t) { return t_ramp > 0 && t < t_ramp ? v * (t / t_ramp) : v; }
 
 // The normal stress on a plate with normal -z over `area` (compression positive), Pa.
 double plate_stress(const Setup& st, size_t plate, double area);

@@ -19,6 +19,9 @@ struct Protocol {
 };
 
 const std::vector<Protocol>& protocols();
+
+// A loading speed rising linearly from zero over `t_ramp` (0: at once), then constant.
+inline double ramp_speed(double v, double t_ramp, double t) { return t_ramp > 0 && t < t_ramp ? v * (t / t_ramp) : v; }
 // Throws Error naming `where` and the known protocols when `name` is not one.
 const Protocol& find_protocol(const std::string& name, const std::string& where);
 
