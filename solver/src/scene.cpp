@@ -1,6 +1,7 @@
 #include "interlock/solver/scene.hpp"
 
 #include "interlock/core/error.hpp"
+#include "interlock/solver/effects.hpp"
 #include "interlock/solver/protocols/protocol.hpp"
 
 #include <fstream>
@@ -71,6 +72,8 @@ void declare_grid(ParamSet& p) {
   p.vec3("offset", "0 0 0", Dim::Length, "m", "added to the grid's coordinates");
   p.text("material", "grid", "contact material of the grid spheres");
   p.vec3("clamp_velocity", "0 0 0", Dim::Length, "m", "velocity of the clamp spheres, m/s");
+  p.real("bond_emod_scale", "1", Dim::None, "", 0, kInf, true,
+         "multiplies the bond modulus E* of every bond class in the file (calibration)");
 }
 
 void declare_clumps(ParamSet& p) {
@@ -144,6 +147,7 @@ Scene parse_scene(const std::string& text, const std::string& source) {
   sc.path = source;
   sc.text = text;
   declare_run(sc.run);
+  declare_effects(sc.effects);
   toml::table t;
   try {
     t = toml::parse(text, source);
@@ -158,6 +162,10 @@ Scene parse_scene(const std::string& text, const std::string& source) {
       fail(source, key, "", "top-level keys belong in a section such as [run]");
     if (key == "run") {
       sc.run.set_toml_text(subtable_text(*tbl), source + " [run]");
+      continue;
+    }
+    if (key == "effects") {
+      sc.effects.set_toml_text(subtable_text(*tbl), source + " [effects]");
       continue;
     }
     if (key == "protocol") {
@@ -175,7 +183,7 @@ Scene parse_scene(const std::string& text, const std::string& source) {
       if (key == row.kind)
         kind = &row;
     if (!kind) {
-      std::string list = "run";
+      std::string list = "run, effects, protocol";
       for (const auto& row : section_kinds())
         list += std::string(", ") + row.kind;
       fail(source, "section", key, "unknown section (known: " + list + ")");
@@ -206,6 +214,8 @@ void Scene::set(const std::string& assignment) {
   ParamSet* target = nullptr;
   if (section == "run")
     target = &run;
+  else if (section == "effects")
+    target = &effects;
   else if (section == "protocol")
     target = protocol.empty() ? nullptr : &protocol_params;
   else
@@ -242,6 +252,9 @@ std::string scene_reference_markdown() {
     k.declare(p);
     out += std::string("\n## [") + k.kind + ".NAME] — " + k.doc + "\n\n" + p.markdown();
   }
+  ParamSet fx;
+  declare_effects(fx);
+  out += "\n## [effects] — candidate physical effects, each off at its default (docs/diagnose.md)\n\n" + fx.markdown();
   out += "\n# Protocols\n\nA scene with a `[protocol]` section runs a laboratory test: `test` names it, and "
          "the keys below set it up. The scene still declares the materials and contact laws "
          "(and the `[grid.NAME]` the test loads); the protocol builds the walls and the specimen "

@@ -1,6 +1,7 @@
 #include "interlock/solver/setup.hpp"
 
 #include "interlock/solver/contact/registry.hpp"
+#include "interlock/solver/effects.hpp"
 #include "interlock/solver/placement.hpp"
 #include "interlock/solver/protocols/protocol.hpp"
 
@@ -100,11 +101,37 @@ void Setup::set_mass_scaling(int material, double factor) {
   mass_scaling[material] = factor;
 }
 
+namespace {
+// Grid materials: those of the [grid.*] sections; wall materials: those of [wall.*] and
+// [membrane.*] and the protocol's wall materials; the rest are aggregate (effects.hpp).
+MaterialRoles material_roles(const Scene& sc, const std::map<std::string, int>& mat) {
+  MaterialRoles r;
+  r.grid.assign(mat.size(), 0);
+  r.wall.assign(mat.size(), 0);
+  auto mark = [&](std::vector<char>& v, const std::string& name) {
+    auto it = mat.find(name);
+    if (it != mat.end())
+      v[it->second] = 1;
+  };
+  for (const auto* s : sc.of("grid"))
+    mark(r.grid, s->params.get_text("material"));
+  for (const char* kind : {"wall", "membrane"})
+    for (const auto* s : sc.of(kind))
+      mark(r.wall, s->params.get_text("material"));
+  for (const char* key : {"wall_material", "protective_material"})
+    if (sc.protocol_params.has(key))
+      mark(r.wall, sc.protocol_params.get_text(key));
+  return r;
+}
+} // namespace
+
 void Setup::insert_grid(size_t g, const V4& offset) {
   GridRecord& gr = grids[g];
   GridPlacement gp;
   gp.offset = offset;
   gp.material = material_id(gr.material, "[grid." + gr.name + "]");
+  gp.bond_tau_v = gr.bond_tau_v;
+  gp.bond_prestrain = gr.bond_prestrain;
   const size_t n0 = engine.p.size();
   gr.first_id = add_grid(engine, gr.spec, gp);
   gr.offset = offset;
@@ -216,6 +243,8 @@ Setup build_setup(const Scene& sc) {
         e.table.set(a, b, law(*deflt));
       }
 
+  apply_contact_effects(sc.effects, st, material_roles(sc, mat));
+
   for (const auto* s : sc.of("wall")) {
     Wall w;
     w.name = s->name;
@@ -275,6 +304,10 @@ Setup build_setup(const Scene& sc) {
     g.spec = read_specimen(g.file);
     g.material = s->params.get_text("material");
     material(*s);
+    const double scale = s->params.get_real("bond_emod_scale");
+    for (auto& bp : g.spec.bond_params)
+      bp.emod *= scale;
+    apply_grid_effects(sc.effects, g);
     if (!sc.protocol.empty()) { // the protocol places it
       st.grids.push_back(std::move(g));
       continue;
@@ -283,6 +316,8 @@ Setup build_setup(const Scene& sc) {
     gp.offset = v4(s->params.get_vec3("offset"));
     g.offset = gp.offset;
     gp.material = material(*s);
+    gp.bond_tau_v = g.bond_tau_v;
+    gp.bond_prestrain = g.bond_prestrain;
     g.first_id = add_grid(e, g.spec, gp);
     const V4 cv = v4(s->params.get_vec3("clamp_velocity"));
     for (size_t k = 0; k < g.spec.spheres.size(); ++k)

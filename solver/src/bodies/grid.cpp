@@ -30,6 +30,8 @@ int add_grid(Engine& e, const Specimen& s, const GridPlacement& g) {
     law.l1 = bp.soft_l1;
     law.l2 = bp.soft_l2;
     law.l3 = bp.soft_l3;
+    law.tau_v = g.bond_tau_v;
+    law.prestrain = g.bond_prestrain;
     const int a = first + s.bonds.pair[b][0], c = first + s.bonds.pair[b][1];
     auto bond = contact::make_bond(a, c, s.spheres.radius[s.bonds.pair[b][0]],
                                    s.spheres.radius[s.bonds.pair[b][1]], s.bonds.d0[b], law);

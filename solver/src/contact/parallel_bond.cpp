@@ -1,6 +1,7 @@
 #include "interlock/solver/contact/parallel_bond.hpp"
 
 #include <algorithm>
+#include <cmath>
 
 namespace interlock::solver::contact {
 namespace {
@@ -32,6 +33,7 @@ Bond make_bond(std::int32_t a, std::int32_t b, double ra, double rb, double d0, 
   bd.polar = 2 * bd.inertia;
   bd.kn = law.emod / (ra + rb);
   bd.ks = bd.kn / law.kappa;
+  bd.fn = law.prestrain * bd.kn * bd.area * d0; // tension positive
   return bd;
 }
 
@@ -57,15 +59,18 @@ BondLoads bond_step(Bond& b, const BondKinematics& k, double distance, double dt
   b.mt -= b.ks * b.polar * tw;
   b.mb = keep_in_plane(b.mb, k.n);
   b.mb = b.mb - (lam * b.kn * b.inertia) * bend;
-  const double sigma = std::max(b.fn, 0.0) / b.area + norm(b.mb) * b.rbar / b.inertia;
+  if (b.law.tau_v > 0) // the Maxwell arm, relaxing exactly over the step
+    b.fv = (b.fv + lam * b.kn * b.area * k.vn * dt) * std::exp(-dt / b.law.tau_v);
+  const double fv = b.fv;
+  const double sigma = std::max(b.fn + fv, 0.0) / b.area + norm(b.mb) * b.rbar / b.inertia;
   const double tau = norm(b.fs) / b.area + std::abs(b.mt) * b.rbar / b.polar;
   if (sigma >= b.law.sigma_c || tau >= b.law.tau_c) {
     b.broken = true;
-    b.fn = b.mt = 0;
+    b.fn = b.mt = b.fv = 0;
     b.fs = b.mb = V4{};
     return out;
   }
-  out.fb = b.fs - b.fn * k.n;
+  out.fb = b.fs - (b.fn + fv) * k.n;
   const V4 m = b.mt * k.n + b.mb;
   out.tb = m + (-k.cb) * cross(k.n, b.fs);
   out.ta = (-1.0) * m + (-k.ca) * cross(k.n, b.fs);

@@ -19,6 +19,7 @@ struct SceneSection {
 struct Scene {
   std::string path, text;
   ParamSet run;
+  ParamSet effects;         // [effects]: candidate effects, all off by default (effects.hpp)
   std::string protocol;     // [protocol] test = "..." ("" when the scene has none)
   ParamSet protocol_params; // that protocol's keys
   std::vector<SceneSection> sections;

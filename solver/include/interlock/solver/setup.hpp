@@ -19,6 +19,7 @@ struct GridRecord {
   V4 offset;         // where it was placed
   Specimen spec;
   std::string material;
+  double bond_tau_v = 0, bond_prestrain = 0; // set by [effects] (effects.hpp)
 };
 
 // Figures a run measures (achieved density, peak force, ...), and a protocol's own state between

@@ -10,6 +10,7 @@ struct GridPlacement {
   V4 offset;             // added to every sphere position, m
   int material = 0;      // contact material of the grid spheres
   bool fix_clamp = true; // clamp spheres move only with the clamp's set velocity
+  double bond_tau_v = 0, bond_prestrain = 0; // effects on every bond (contact::BondLaw)
 };
 
 // Returns the stable id of the first sphere added (ids are consecutive).

@@ -15,6 +15,12 @@ struct BondLaw {
   double emod = 0, kappa = 1, lambda_r = 1; // E*_bar (Pa), k_n/k_s, radius multiplier
   double sigma_c = 1e300, tau_c = 1e300;    // strengths, Pa
   double eps1 = 0.02, eps2 = 0.05, l1 = 1, l2 = 1, l3 = 1; // softening table
+  // Effects (solver/effects.hpp), off at zero. Viscosity: a Maxwell arm beside the elastic
+  // bond, of the bond's own normal stiffness and relaxation time tau_v (s), so at a steady
+  // strain rate it adds the viscous force E* tau_v A eps_dot (a dashpot of eta = E* tau_v) and
+  // stays stable at the bond's time step, where a bare dashpot this large would not.
+  // Prestrain: a residual tension at formation, the force of a strain `prestrain`.
+  double tau_v = 0, prestrain = 0;
 };
 
 struct Bond {
@@ -26,7 +32,7 @@ struct Bond {
   BondLaw law;
   // State: normal force (tension positive), shear force on b, twist moment on b (along n),
   // bending moment on b; history of the linear contact acting beside the bond.
-  double fn = 0, mt = 0;
+  double fn = 0, mt = 0, fv = 0; // fv: the viscous arm's normal force (tension positive)
   V4 fs, mb, contact_fs;
   bool broken = false;
   double strain() const;       // of the last step
