@@ -9,14 +9,14 @@ CMAKE_FLAGS ?=
 # Every Debian package the project needs. Keep in sync with docs/install.md.
 DEB_PKGS = build-essential cmake pkg-config \
   libeigen3-dev libcgal-dev libassimp-dev libhdf5-dev libhdf5-cpp-103 \
-  libvtk9-dev catch2 libcli11-dev libtomlplusplus-dev libfmt-dev libnlopt-cxx-dev \
+  libvtk9-dev catch2 libcli11-dev libtomlplusplus-dev libfmt-dev libnlopt-dev libnlopt-cxx-dev \
   gnuplot-nox xvfb xauth
 
 SUDO := $(shell [ "$$(id -u)" = 0 ] || echo sudo)
 STAMP := $(BUILD)/.deps-ok
 
 .PHONY: deps configure build test demo bench clean rib-tension pullout direct-shear shear-run \
-  aperture-extension triaxial triaxial-run pullout-ballast
+  aperture-extension triaxial triaxial-run pullout-ballast diagnose-demo
 
 # Laboratory tests (docs/protocols.md). SIZE=small (default, minutes) or paper (seed dimensions).
 SIZE      ?= small
@@ -109,6 +109,20 @@ rib-tension: build
 	    -o $(OUT)/rib-tension/$$d -q && \
 	  $(BUILD)/postproc/postproc report $(OUT)/rib-tension/$$d/run.h5 -o $(OUT)/rib-tension/$$d | grep -E "J2|J5|peak|strain_at" \
 	  || exit 1; done
+
+# The diagnose workflow on shipped, generated rib-tension curves (docs/diagnose.md): the model is
+# one aperture of seed 000's grid, one sphere across, linear bonds; the data hide an effect.
+DIAG_GRID = --preset seed000-biaxial65 --apertures 1x1 --across 1 \
+  $(foreach c,md cmd diag cross vertical junction,--set bond.$(c).soft-l2=1 --set bond.$(c).soft-l3=1)
+diagnose-demo: build
+	@mkdir -p $(OUT)/diagnose-demo
+	$(BUILD)/gridgen/gridgen $(DIAG_GRID) -o $(OUT)/diagnose-demo/model-grid.h5 -q
+	$(BUILD)/postproc/postproc diagnose --scene examples/08-diagnose-rib/scene.toml \
+	  --set grid.g.file=$(OUT)/diagnose-demo/model-grid.h5 --measured data/diagnose/rib_md.csv \
+	  --holdout data/diagnose/rib_md_fast.csv --fit grid.g.bond_emod_scale=0.3:3:1 --jobs $(JOBS) \
+	  -o $(OUT)/diagnose-demo/report
+	@grep -E '^(verdict|effects|flag_x0|flag_x1|baseline_chi2_dof|improved_chi2_dof|improved\.)' \
+	  $(OUT)/diagnose-demo/report/verdict.csv
 
 # Pullout at several normal stresses: independent runs, parallel under make -j.
 pullout: $(foreach s,$(STRESSES),$(OUT)/pullout/$(s)kPa/report.csv)

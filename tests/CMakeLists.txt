@@ -4,3 +4,4 @@ add_subdirectory(verification)
 # as fragments that match nothing and "pass". Refuse the names instead.
 add_test(NAME test_names_are_discoverable
   COMMAND sh -c "! grep -rn 'TEST_CASE(\"[^\"]*;' '${CMAKE_SOURCE_DIR}/tests'")
+add_subdirectory(diagnose)

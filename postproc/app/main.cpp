@@ -4,6 +4,7 @@
 #include "interlock/core/units.hpp"
 #include "interlock/core/version.hpp"
 #include "interlock/postproc/analyses.hpp"
+#include "interlock/postproc/diagnose/diagnose.hpp"
 
 #include <iostream>
 
@@ -63,8 +64,35 @@ int main(int argc, char** argv) {
       s->add_option("--stage", o.stage, "only the rows of this stage of a protocol run (e.g. shear, pull)");
     }
   }
+  diagnose::DiagnoseOptions dx;
+  {
+    auto* s = app.add_subcommand("diagnose", "calibrate a scene to measured curves, find where they disagree, name the "
+                                             "missing effect, refit, report before and after (docs/diagnose.md)");
+    s->add_option("--scene", dx.scene, "the model's scene (TOML)")->required();
+    s->add_option("--measured", dx.measured, "measured curve, CSV (docs/formats.md); repeatable")->required();
+    s->add_option("--holdout", dx.holdout, "held-out curve: not fitted, predicted; repeatable");
+    s->add_option("--fit", dx.fit, "the model's own parameter: SECTION.KEY=LO:HI[:START]; repeatable")->required();
+    s->add_option("--x", dx.x_series, "run.h5 series of the curves' x")->capture_default_str();
+    s->add_option("--y", dx.y_series, "run.h5 series of the curves' y")->capture_default_str();
+    s->add_option("--candidates", dx.candidates, "only these effects (default: the whole library)");
+    s->add_option("--set", dx.sets, "SECTION.KEY=VALUE for every model run; repeatable");
+    s->add_option("--solver", dx.solver, "solver executable (default: the one next to postproc)");
+    s->add_option("--jobs", dx.jobs, "solver runs at a time")->capture_default_str()->check(CLI::Range(1, 64));
+    s->add_option("--permutations", dx.perms, "permutations of the residual scan")->capture_default_str()->check(CLI::Range(99, 100000));
+    s->add_option("--alpha", dx.alpha, "family-wise level of the localisation")->capture_default_str()->check(CLI::Range(1e-6, 0.5));
+    s->add_option("--top", dx.top, "candidates refitted")->capture_default_str()->check(CLI::Range(1, 20));
+    s->add_option("--max-evals", dx.max_evals, "model runs per fit")->capture_default_str()->check(CLI::Range(5, 10000));
+    s->add_flag("--no-plots", [&](std::int64_t) { dx.plots = false; }, "CSV and report only");
+    s->add_option("-o,--output", dx.out_dir, "output folder")->capture_default_str();
+    s->add_flag("-q,--quiet", dx.quiet, "print nothing but errors");
+  }
   if (const int rc = parse_command_line(app, argc, argv, "postproc"); rc >= 0)
     return rc;
+  if (app.got_subcommand("diagnose"))
+    return run_guarded("postproc", dx.quiet, [&](std::vector<std::string>& written) {
+      diagnose::run_diagnose(dx, written);
+      return 0;
+    });
   return run_guarded("postproc", o.quiet, [&](std::vector<std::string>& written) {
     const std::string cl = "command line";
     o.slice = parse_quantity(slice, Dim::Length, "m", cl + " --slice");

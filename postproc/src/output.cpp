@@ -61,6 +61,10 @@ void write_lines(const std::string& png, const Table& t, const std::vector<Curve
       "set terminal pngcairo size 1000,640 font 'sans,11' noenhanced\nset output '@OUT@'\nset title '{}'\n"
       "set xlabel '{}'\nset ylabel '{}'\nset grid\nset key outside right\n{}{}\n",
       title, t.header[curves[0].x], t.header[curves[0].y], x2, plot);
+  render_with_data(script, png, data);
+}
+
+void render_with_data(const std::string& script, const std::string& png, const std::string& data) {
   try {
     render_gnuplot(script, png);
   } catch (...) {

@@ -111,8 +111,9 @@ TEST_CASE("effects change exactly their part of the model: grid bonds, aggregate
     for (size_t k = 0; k < s.engine.bonds.size(); ++k) {
       const auto& l = s.engine.bonds[k].law;
       const auto& l0 = base.engine.bonds[k].law;
-      CHECK(l.l2 == 0.5);
-      CHECK(l.eps1 == 0.01);
+      const bool rib = s.engine.bonds[k].cls <= 2;
+      CHECK(l.l2 == (rib ? 0.5 : l0.l2));
+      CHECK(l.eps1 == (rib ? 0.01 : l0.eps1));
       CHECK(l.sigma_c == Approx(0.03 * l0.emod));
       CHECK(l.tau_v == Approx(2e-3));
       CHECK(s.engine.bonds[k].fn == Approx(0.001 * s.engine.bonds[k].kn * s.engine.bonds[k].area * s.engine.bonds[k].d0));

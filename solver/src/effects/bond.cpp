@@ -6,8 +6,11 @@
 
 namespace interlock::solver::effect_hooks {
 
+// The drawn ribs soften: bonds along MD, CMD and the diagonals; junction, cross-rib and vertical
+// bonds keep the file's table.
 void softening(GridRecord& g, const std::vector<double>& v) {
-  for (auto& bp : g.spec.bond_params) {
+  for (BondClass c : {BondClass::AlongMD, BondClass::AlongCMD, BondClass::AlongDiag}) {
+    auto& bp = g.spec.bond_params[static_cast<int>(c)];
     bp.soft_eps1 = v[1];
     bp.soft_eps2 = 1e9; // one drop: lambda2 = lambda3
     bp.soft_l1 = 1;

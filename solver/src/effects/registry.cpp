@@ -15,7 +15,7 @@ const std::vector<EffectRow>& effects() {
   static const std::vector<EffectRow> rows = {
       {"bond_softening",
        "strain softening of the bond modulus (seed 000 eq 1): beyond a local tensile strain the normal and "
-       "bending modulus of every bond drop to a fraction lambda (replaces the grid file's table)",
+       "bending modulus of the rib bonds (along MD, CMD, diagonal) drop to a fraction lambda (replaces the file's table)",
        {{"softening_lambda", 1, 0.05, 1, "", Dim::None, "modulus fraction beyond the onset (1: off)"},
         {"softening_onset", 0.02, 0.002, 0.2, "", Dim::None, "local bond strain where the modulus drops"}},
        softening, nullptr},

@@ -123,9 +123,9 @@ void build_rib_tension(Setup& st, const Scene& sc) {
       if (e >= at && !std::isfinite(report_get(R, key)))
         report_set(R, key, f * ribs * per_m / e);
   };
-  s.done = [=](const Setup& su) {
+  s.done = [=](const Setup& su) { // rupture; not while the grip is still speeding up
     const double peak = report_get(su.report, "tension.peak_force_per_rib [N]", 0);
-    return peak > 0 && force(su) / ribs < drop * peak;
+    return peak > 0 && force(su) / ribs < drop * peak && strain(su) > ramp;
   };
   s.leave = [=](Setup& su) {
     report_set(su.report, "tension.final_strain [-]", strain(su));

@@ -23,4 +23,7 @@ struct Curve {
 void write_lines(const std::string& png, const Table& t, const std::vector<Curve>& curves,
                  const std::string& title, const std::string& style = "linespoints");
 
+// Renders a gnuplot script that reads the data file `data`, which is removed afterwards either way.
+void render_with_data(const std::string& script, const std::string& png, const std::string& data);
+
 } // namespace interlock::postproc
