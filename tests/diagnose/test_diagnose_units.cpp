@@ -49,7 +49,7 @@ TEST_CASE("holm: step-down adjustment", "[diagnose]") {
   CHECK(a[1] == Approx(0.06));
 }
 
-TEST_CASE("score: what a baseline parameter explains is projected out; one-sided probes count one way", "[diagnose]") {
+TEST_CASE("score: what a baseline parameter explains is projected out, one-sided probes count one way", "[diagnose]") {
   Eigen::VectorXd x = Eigen::VectorXd::LinSpaced(30, 0, 1);
   Eigen::MatrixXd J(30, 1);
   J.col(0) = x; // the baseline: a slope
@@ -88,7 +88,7 @@ TEST_CASE("noise model: a, b and rho recovered from replicates of known heterosc
   CHECK(ns.sigma_mean[n / 2] == Approx((a + b * 500) / 2).epsilon(0.1));
 }
 
-TEST_CASE("measured curves: units, replicates, conditions and noise lines read; bad files named", "[diagnose]") {
+TEST_CASE("measured curves: units, replicates, conditions and noise lines read, bad files named", "[diagnose]") {
   const auto ok = read_measured(write("m_ok.csv", "# condition: protocol.strain_rate=2\n# x-noise: 0.01\n"
                                                   "strain [%],force [kN/m],force [kN/m]\n1,10,11\n2,20,\n3,30,31\n"));
   CHECK(ok.x[1] == Approx(0.02));
