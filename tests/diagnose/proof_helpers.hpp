@@ -94,12 +94,13 @@ inline std::map<std::string, std::string> read_kv(const std::string& path) {
 // One diagnosis of a case with the model grid (one solver run at a time: the tests run two
 // diagnoses side by side); returns verdict.csv as key -> value, with "error" set on failure.
 // Thread-safe: no Catch2 assertions here.
-inline std::map<std::string, std::string> diagnose(const Case& c, const std::string& model_grid, const std::string& out) {
+inline std::map<std::string, std::string> diagnose(const Case& c, const std::string& model_grid, const std::string& out,
+                                                   const std::string& extra = "") {
   if (!c.error.empty())
     return {{"error", c.error}};
   const std::string cmd = std::string(POSTPROC_EXE) + " diagnose --scene " + RIB_SCENE + " --set grid.g.file=" +
                           model_grid + " --measured " + c.measured + (c.holdout.empty() ? "" : " --holdout " + c.holdout) +
-                          " --fit grid.g.bond_emod_scale=0.3:3:1 --solver " + SOLVER_EXE + " --jobs 1 --no-plots -q -o " +
+                          " --fit grid.g.bond_emod_scale=0.3:3:1 --solver " + SOLVER_EXE + " --jobs 1 --no-plots -q " + extra + " -o " +
                           out + " >" + out + ".log 2>&1";
   if (std::system(cmd.c_str()) != 0)
     return {{"error", "diagnose failed: " + cmd}};

@@ -87,7 +87,7 @@ TEST_CASE("diagnose proof, rib tension: a hidden effect is flagged, ranked first
     Result r;
     r.truth = draw(s);
     r.c = make_case(fmt::format("proof{}", s), r.truth, grid, 100 + s);
-    r.v = diagnose(r.c, grid, r.c.dir + "/out");
+    r.v = diagnose(r.c, grid, r.c.dir + "/out", "--top 2"); // the true effect is first by score: CI time
     return r;
   });
   Tally t;
