@@ -4,7 +4,7 @@
 // by more than two noise sigmas) goes to a separate file only the tests read.
 //   synth_measured --solver S --scene F --set K=V... [--reference-set K=V...] --x0 --x1 --points
 //     --noise-seed N --rel 0.01 --floor 0.002 --rho 0.5 --replicates 3 [--condition K=V...]
-//     -o measured.csv [--footprint footprint.csv] [--shuffle]
+//     -o measured.csv [--footprint footprint.csv]
 #include "interlock/postproc/run_file.hpp"
 
 #include <CLI/CLI.hpp>
@@ -60,7 +60,6 @@ int main(int argc, char** argv) {
   double x0 = 0.01, x1 = 0.078, rel = 0.02, floor_ = 0.003, rho = 0.5, xnoise = 1e-4;
   int points = 35, reps = 3;
   unsigned long seed = 1;
-  bool shuffle = false;
   app.add_option("--solver", solver)->required();
   app.add_option("--scene", scene)->required();
   app.add_option("--set", sets);

@@ -253,8 +253,6 @@ Verdict run_diagnose(const DiagnoseOptions& o, std::vector<std::string>& written
                      flagged ? "a region is flagged" : "no region flagged"));
 
   // 4. Score every candidate at its probes, the baseline's sensitivities projected out.
-  std::vector<std::vector<double>> probe_vals;
-  std::vector<size_t> owner;
   std::vector<std::vector<FitParam>> cand_ps;
   for (size_t c = 0; c < cands.size(); ++c) {
     auto ps = base_ps;
