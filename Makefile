@@ -16,7 +16,7 @@ SUDO := $(shell [ "$$(id -u)" = 0 ] || echo sudo)
 STAMP := $(BUILD)/.deps-ok
 
 .PHONY: deps configure build test demo bench clean rib-tension pullout direct-shear shear-run \
-  aperture-extension triaxial triaxial-run pullout-ballast diagnose-demo
+  aperture-extension triaxial triaxial-run pullout-ballast diagnose-demo diagnose-shear-proof
 
 # Laboratory tests (docs/protocols.md). SIZE=small (default, minutes) or paper (seed dimensions).
 SIZE      ?= small
@@ -123,6 +123,20 @@ diagnose-demo: build
 	  -o $(OUT)/diagnose-demo/report
 	@grep -E '^(verdict|effects|flag_x0|flag_x1|baseline_chi2_dof|improved_chi2_dof|improved\.)' \
 	  $(OUT)/diagnose-demo/report/verdict.csv
+
+# The granular proof of the diagnose workflow (bench, not CI; docs/diagnose.md "Granular proof"):
+# direct shear of balls, a hidden rolling resistance at random values, SEEDS noise seeds and
+# CONTROLS seeds of each negative control. Hours: about 7 minutes a seed on two cores.
+SEEDS ?= 20
+CONTROLS ?= 4
+$(OUT)/diagnose-shear/balls.h5: | build
+	@mkdir -p $(OUT)/diagnose-shear
+	$(BUILD)/clumpgen/clumpgen synth -o $(OUT)/diagnose-shear/ball.stl --vertices 300 --elongation 1 --flatness 1 \
+	  --roughness 0 --size 20 -q
+	$(BUILD)/clumpgen/clumpgen $(OUT)/diagnose-shear/ball.stl --max-spheres 1 --ev 0.1 -o $@ -q
+diagnose-shear-proof: build $(OUT)/diagnose-shear/balls.h5
+	$(BUILD)/bench/bench_diagnose_shear --seeds $(SEEDS) --controls $(CONTROLS) --jobs $(JOBS) \
+	  --out $(OUT)/diagnose-shear-proof
 
 # Pullout at several normal stresses: independent runs, parallel under make -j.
 pullout: $(foreach s,$(STRESSES),$(OUT)/pullout/$(s)kPa/report.csv)

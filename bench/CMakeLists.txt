@@ -9,3 +9,9 @@ add_executable(bench_postproc bench_postproc.cpp)
 target_link_libraries(bench_postproc PRIVATE interlock_postproc)
 add_executable(bench_solver_bodies bench_solver_bodies.cpp)
 target_link_libraries(bench_solver_bodies PRIVATE interlock_solver interlock_gridgen)
+# The granular proof of postproc diagnose (make diagnose-shear-proof; docs/diagnose.md).
+add_executable(bench_diagnose_shear bench_diagnose_shear.cpp)
+target_link_libraries(bench_diagnose_shear PRIVATE interlock_postproc CLI11::CLI11)
+target_compile_definitions(bench_diagnose_shear PRIVATE SOLVER_EXE="$<TARGET_FILE:solver>" POSTPROC_EXE="$<TARGET_FILE:postproc>"
+  SYNTH_EXE="$<TARGET_FILE:synth_measured>" SHEAR_SCENE="examples/09-diagnose-shear/scene.toml")
+add_dependencies(bench_diagnose_shear solver postproc synth_measured)

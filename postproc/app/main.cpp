@@ -82,6 +82,13 @@ int main(int argc, char** argv) {
     s->add_option("--alpha", dx.alpha, "family-wise level of the localisation")->capture_default_str()->check(CLI::Range(1e-6, 0.5));
     s->add_option("--top", dx.top, "candidates refitted")->capture_default_str()->check(CLI::Range(1, 20));
     s->add_option("--max-evals", dx.max_evals, "model runs per fit")->capture_default_str()->check(CLI::Range(5, 10000));
+    s->add_option("--packings", dx.packings.count, "packing seeds the model is averaged over (granular scenes; their spread joins the noise)")
+        ->capture_default_str()->check(CLI::Range(1, 64));
+    s->add_option("--first-seed", dx.packings.first_seed, "the first packing seed")->capture_default_str();
+    s->add_option("--seed-key", dx.packings.seed_key, "the scene key of the packing seed")->capture_default_str();
+    s->add_option("--prepare-after", dx.packings.prepare_after,
+                  "prepare each packing once per test condition up to this stage (e.g. normal.load) and start every model run from it");
+    s->add_option("--states", dx.packings.states_dir, "keep the prepared packings in this folder and reuse them in later diagnoses");
     s->add_flag("--no-plots", [&](std::int64_t) { dx.plots = false; }, "CSV and report only");
     s->add_option("-o,--output", dx.out_dir, "output folder")->capture_default_str();
     s->add_flag("-q,--quiet", dx.quiet, "print nothing but errors");

@@ -5,13 +5,14 @@
 
 #include <cstring>
 #include <fstream>
+#include <sstream>
 #include <type_traits>
 
 namespace interlock::solver {
 namespace {
 
 constexpr std::uint64_t kMagic = 0x4b43504b4c544e49ull; // "INTLKPCK"
-constexpr std::uint32_t kVersion = 2; // 2: contact table, wall activity, stages, report
+constexpr std::uint32_t kVersion = 3; // 2: contact table, wall activity, stages, report; 3: identity text
 
 struct Out {
   std::ofstream& f;
@@ -52,8 +53,12 @@ struct In {
   void str(std::string& s) {
     std::uint64_t n = 0;
     pod(n);
+    if (n > (1ull << 30))
+      fail(path, "corrupt checkpoint (text size)");
     s.resize(n);
     f.read(s.data(), static_cast<std::streamsize>(n));
+    if (!f)
+      fail(path, "truncated checkpoint");
   }
 };
 
@@ -122,17 +127,15 @@ template <class IO, class C> void clump(IO& io, C& c) {
   io.vec(c.member_body), io.vec(c.member_id);
 }
 
-} // namespace
-
-void save_checkpoint(const std::string& path, const Engine& e, const RunProgress& r,
-                     const std::string& scene_text) {
+void save(const std::string& path, const Engine& e, const RunProgress& r, std::uint64_t h, const std::string& identity) {
   AtomicPath out(path);
   {
     std::ofstream f(out.tmp(), std::ios::binary);
     Out o{f};
     o.pod(kMagic);
     o.pod(kVersion);
-    o.pod(hash(scene_text));
+    o.pod(h);
+    o.str(identity);
     Engine& m = const_cast<Engine&>(e); // the templates take non-const; nothing is changed
     particles(o, m.p);
     neighbors(o, m.nl);
@@ -154,11 +157,21 @@ void save_checkpoint(const std::string& path, const Engine& e, const RunProgress
   out.commit();
 }
 
-void load_checkpoint(const std::string& path, Engine& e, RunProgress& r, const std::string& scene_text) {
-  std::ifstream f(path, std::ios::binary);
-  if (!f)
-    fail(path, "no checkpoint to resume from");
-  In i{f, path};
+// The first line where two identity texts differ ("" when they agree).
+std::string first_difference(const std::string& a, const std::string& b) {
+  std::istringstream sa(a), sb(b);
+  for (std::string la, lb;;) {
+    const bool ga = static_cast<bool>(std::getline(sa, la)), gb = static_cast<bool>(std::getline(sb, lb));
+    if (!ga && !gb)
+      return "";
+    if (la != lb || ga != gb)
+      return "the state has '" + (ga ? la : std::string("(nothing)")) + "', this scene '" +
+             (gb ? lb : std::string("(nothing)")) + "'";
+  }
+}
+
+// The header: magic, version, the identity's hash and text.
+std::uint64_t header(In& i, const std::string& path, std::string& identity) {
   std::uint64_t magic = 0, h = 0;
   std::uint32_t ver = 0;
   i.pod(magic);
@@ -168,8 +181,19 @@ void load_checkpoint(const std::string& path, Engine& e, RunProgress& r, const s
   if (ver != kVersion)
     fail(path, "checkpoint version", std::to_string(ver), "not readable by this build");
   i.pod(h);
-  if (h != hash(scene_text))
-    fail(path, "checkpoint of a different scene: the scene file changed since the run started");
+  i.str(identity);
+  return h;
+}
+
+// `check` sees the stored hash and identity before anything else is read.
+template <class Check> void load(const std::string& path, Engine& e, RunProgress& r, Check&& check) {
+  std::ifstream f(path, std::ios::binary);
+  if (!f)
+    fail(path, "no checkpoint to resume from");
+  In i{f, path};
+  std::string identity;
+  const std::uint64_t h = header(i, path, identity);
+  check(h, identity);
   particles(i, e.p);
   neighbors(i, e.nl);
   std::uint64_t n = 0;
@@ -188,6 +212,44 @@ void load_checkpoint(const std::string& path, Engine& e, RunProgress& r, const s
   i.vec(e.table.p);
   progress(i, r);
   e.after_load();
+}
+
+} // namespace
+
+void save_checkpoint(const std::string& path, const Engine& e, const RunProgress& r, const std::string& scene_text) {
+  save(path, e, r, hash(scene_text), "");
+}
+
+void load_checkpoint(const std::string& path, Engine& e, RunProgress& r, const std::string& scene_text) {
+  load(path, e, r, [&](std::uint64_t h, const std::string&) {
+    if (h != hash(scene_text))
+      fail(path, "checkpoint of a different scene: the scene file changed since the run started");
+  });
+}
+
+void save_state(const std::string& path, const Engine& e, const RunProgress& r, const std::string& identity) {
+  save(path, e, r, hash(identity), identity);
+}
+
+std::string state_identity(const std::string& path) {
+  std::ifstream f(path, std::ios::binary);
+  if (!f)
+    fail(path, "no prepared state (start_from): the file does not exist");
+  In i{f, path};
+  std::string identity;
+  header(i, path, identity);
+  if (identity.empty())
+    fail(path, "a checkpoint, not a prepared state (save_state)");
+  return identity;
+}
+
+void load_state(const std::string& path, Engine& e, RunProgress& r, const std::string& identity) {
+  load(path, e, r, [&](std::uint64_t h, const std::string& stored) {
+    if (stored.empty())
+      fail(path, "a checkpoint, not a prepared state (save_state)");
+    if (h != hash(identity))
+      fail(path, "prepared by a different scene: " + first_difference(stored, identity));
+  });
 }
 
 } // namespace interlock::solver

@@ -8,6 +8,7 @@
 #include "interlock/core/version.hpp"
 #include "interlock/core/vtk_writer.hpp"
 #include "interlock/solver/checkpoint.hpp"
+#include "interlock/solver/prepared_state.hpp"
 #include "interlock/solver/setup.hpp"
 
 #include <chrono>
@@ -211,8 +212,18 @@ int run_scene(const Scene& sc, const RunOptions& o) {
   Engine& e = st.engine;
   if (o.threads > 0)
     e.threads = o.threads;
+  const int save_after = save_state_stage(st, sc);
+  const std::string state_out = sc.run.get_text("save_state");
+  if (save_after >= 0)
+    check_writable(state_out, "[run] save_state");
   RunProgress rp;
   rp.series_names = series_names(st);
+  if (!o.resume && !sc.run.get_text("start_from").empty()) {
+    const int threads = e.threads;
+    start_from_state(st, sc, rp);
+    after_resume(st);
+    e.threads = threads;
+  }
   if (o.resume) {
     if (!fs::exists(partial))
       fail(partial, "nothing to resume: no partial run file");
@@ -321,6 +332,13 @@ int run_scene(const Scene& sc, const RunOptions& o) {
     frame(); // every stage ends with a frame
     ++rp.stage;
     rp.stage_entered = false;
+    if (rp.stage - 1 == save_after) {
+      rp.report = st.report;
+      save_state(state_out, e, rp, preparation_identity(st, sc, save_after));
+      if (!o.quiet)
+        std::cerr << fmt::format("solver: state after '{}' written to {}\n", s.name, state_out);
+      break;
+    }
   }
   write_series(f, rp);
   write_final(f, st);

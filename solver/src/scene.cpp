@@ -117,6 +117,11 @@ void declare_run(ParamSet& p) {
   p.real("frame_interval", "0", Dim::Time, "s", 0, kInf, false, "frames in run.h5 every (0: first and last only)");
   p.real("series_interval", "0", Dim::Time, "s", 0, kInf, false, "time-series rows every (0: every 100 steps)");
   p.real("checkpoint_interval", "0", Dim::Time, "s", 0, kInf, false, "checkpoints every (0: none)");
+  p.text("save_state", "", "write the run's complete state to this file after the stage save_state_after, and end "
+                           "the run there (a prepared specimen for runs with start_from)");
+  p.text("save_state_after", "", "the stage after which save_state is written, e.g. \"walls.removed\"");
+  p.text("start_from", "", "begin from a state written by save_state (same preparation; the contact laws, contact "
+                           "effects and the protocol's loading keys may differ) and go on with its next stage");
 }
 
 const std::vector<SectionKind>& section_kinds() {

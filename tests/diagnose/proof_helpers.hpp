@@ -4,6 +4,7 @@
 // and output sampling than the workflow's model), one diagnosis each, and its verdict read back.
 // Only these helpers and the tests' assertions see the truth.
 #include "../unit/cli_helpers.hpp"
+#include "proof_criteria.hpp"
 #include "interlock/core/specimen_io.hpp"
 #include "interlock/gridgen/generate.hpp"
 #include "interlock/gridgen/grid_spec.hpp"
@@ -79,18 +80,6 @@ inline Case make_case(const std::string& tag, const Truth& t, const std::string&
   return c;
 }
 
-inline std::map<std::string, std::string> read_kv(const std::string& path) {
-  std::map<std::string, std::string> m;
-  std::ifstream in(path);
-  std::string line;
-  while (std::getline(in, line)) {
-    const auto comma = line.find(',');
-    if (comma != std::string::npos)
-      m[line.substr(0, comma)] = line.substr(comma + 1);
-  }
-  return m;
-}
-
 // One diagnosis of a case with the model grid (one solver run at a time: the tests run two
 // diagnoses side by side); returns verdict.csv as key -> value, with "error" set on failure.
 // Thread-safe: no Catch2 assertions here.
@@ -105,38 +94,6 @@ inline std::map<std::string, std::string> diagnose(const Case& c, const std::str
   if (std::system(cmd.c_str()) != 0)
     return {{"error", "diagnose failed: " + cmd}};
   return read_kv(out + "/verdict.csv");
-}
-
-// `f(k)` for k = 0..n-1, two at a time; results in order.
-template <class F> auto in_pairs(int n, F f) {
-  std::vector<decltype(f(0))> out(static_cast<size_t>(n));
-  for (int k = 0; k < n; k += 2) {
-    auto second = std::async(std::launch::async, [&, k] { if (k + 1 < n) out[static_cast<size_t>(k + 1)] = f(k + 1); });
-    out[static_cast<size_t>(k)] = f(k);
-    second.get();
-  }
-  return out;
-}
-
-inline double num(const std::map<std::string, std::string>& m, const std::string& k) {
-  const auto it = m.find(k);
-  return it == m.end() ? NAN : std::stod(it->second);
-}
-
-// Does the flagged window [flag_x0, flag_x1] hold a point the truth moved by > 2 sigma?
-inline bool flag_overlaps(const std::map<std::string, std::string>& v, const std::string& footprint) {
-  if (num(v, "flagged") != 1)
-    return false;
-  std::ifstream in(footprint);
-  std::string line;
-  std::getline(in, line);
-  const double a = num(v, "flag_x0"), b = num(v, "flag_x1");
-  while (std::getline(in, line)) {
-    const double x = std::stod(line.substr(0, line.find(',')));
-    if (line.back() == '1' && x >= a - 1e-12 && x <= b + 1e-12)
-      return true;
-  }
-  return false;
 }
 
 } // namespace proof

@@ -53,26 +53,6 @@ void report(const Tally& t) {
                            t.shuffled_flagged, t.n);
 }
 
-// Shuffled standardised residuals of the baseline (from the curves table): flagged?
-bool shuffled_flagged(const std::string& curves, int seed) {
-  std::ifstream in(curves);
-  std::string line;
-  std::vector<double> z;
-  while (std::getline(in, line)) {
-    if (line.empty() || line[0] == '#' || !std::isdigit(static_cast<unsigned char>(line[0])))
-      continue;
-    std::vector<double> c;
-    std::stringstream ss(line);
-    std::string cell;
-    while (std::getline(ss, cell, ','))
-      c.push_back(std::stod(cell));
-    z.push_back((c[3] - c[1]) / c[2]);
-  }
-  std::mt19937_64 rng(77 + seed);
-  std::shuffle(z.begin(), z.end(), rng);
-  return interlock::postproc::diagnose::scan(z, 999, 5 + seed).p < 0.01;
-}
-
 } // namespace
 
 TEST_CASE("diagnose proof, rib tension: a hidden effect is flagged, ranked first and recovered over 20 noise seeds",

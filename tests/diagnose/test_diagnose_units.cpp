@@ -139,3 +139,76 @@ TEST_CASE("postproc diagnose: bad input is one line naming it, non-zero, nothing
     CHECK_FALSE(std::filesystem::exists(out + "/verdict.csv"));
   }
 }
+
+namespace {
+// Twenty balls dropped on a floor: a cheap scene whose response depends on the placement seed.
+std::string drop_scene() {
+  return write("drop.toml", "[run]\nduration = \"0.08 s\"\nseries_interval = \"1 ms\"\n"
+                            "[material.agg]\ndensity = 2650\n[material.wall]\ndensity = 7800\n[contact.default]\nemod = \"1e2 MPa\"\nmu = 0.5\n"
+                            "[wall.floor]\npoint = \"0 0 0\"\nnormal = \"0 0 1\"\n"
+                            "[spheres.s]\ncount = 20\nradius = \"5 mm\"\nregion_lo = \"0 0 0.01\"\n"
+                            "region_hi = \"0.05 0.05 0.06\"\nseed = 1\n");
+}
+Measured energy_curve() {
+  Measured m;
+  m.path = "drop";
+  m.x = {0.02, 0.05, 0.08};
+  m.x_series = "time";
+  m.y_series = "kinetic_energy";
+  return m;
+}
+} // namespace
+
+TEST_CASE("forward model over packings: the mean of the seeds' runs, the variance of that mean", "[diagnose]") {
+  const auto scene = drop_scene();
+  const auto m = energy_curve();
+  Packings pk;
+  pk.count = 3;
+  pk.first_seed = 4;
+  pk.seed_key = "spheres.s.seed";
+  ForwardModel fm(SOLVER_EXE, scene, "", "", (cli_dir() / "fm_pk").string(), 2, pk);
+  fm.setup({}, {m});
+  const auto p = fm.predict({}, {m});
+  REQUIRE(p.ok);
+  // The same three runs one by one, the seed as an ordinary override.
+  ForwardModel one(SOLVER_EXE, scene, "", "", (cli_dir() / "fm_one").string(), 1);
+  std::vector<std::vector<double>> ys;
+  for (int s = 4; s <= 6; ++s)
+    ys.push_back(one.predict({fmt::format("spheres.s.seed={}", s)}, {m}).y[0]);
+  for (size_t i = 0; i < m.x.size(); ++i) {
+    const double mean = (ys[0][i] + ys[1][i] + ys[2][i]) / 3;
+    double var = 0;
+    for (const auto& y : ys)
+      var += (y[i] - mean) * (y[i] - mean) / 6; // sample variance / K
+    CHECK(p.y[0][i] == Approx(mean).epsilon(1e-12));
+    CHECK(p.var[0][i] == Approx(var).epsilon(1e-9));
+  }
+  CHECK(p.var[0][2] > 0); // the seeds differ once the balls land
+  CHECK(fm.runs() == 3);  // cached: a second prediction runs nothing
+  fm.predict({}, {m});
+  CHECK(fm.runs() == 3);
+}
+
+TEST_CASE("noise: the model's packing variance joins the sigma of the mean in quadrature", "[diagnose]") {
+  Noise n;
+  n.sigma_mean = {3, 3, 3};
+  add_model_spread(n, {16, 0, 16});
+  CHECK(n.sigma_mean[0] == Approx(5));
+  CHECK(n.sigma_mean[1] == Approx(3));
+  CHECK(n.model_sd == Approx(4)); // the median SD
+}
+
+TEST_CASE("postproc diagnose: a packing preparation that fails is one line naming it", "[diagnose][cli]") {
+  const auto good = write("p_m.csv", "strain [-],force [kN/m]\n0.01,1\n0.02,2\n0.03,3\n");
+  const auto out = (cli_dir() / "p_out").string();
+  auto r = run_tool(POSTPROC_EXE, "diagnose --scene " + std::string(RIB_SCENE) + " --measured " + good +
+                                      " --fit grid.g.bond_emod_scale=0.3:3 --packings 2 --prepare-after no.such.stage -q -o " + out);
+  CHECK(r.code != 0);
+  CHECK_THAT(r.err, Contains("preparing packing") && Contains("no.such.stage"));
+  CHECK(lines(r.err) == 1);
+  r = run_tool(POSTPROC_EXE, "diagnose --scene " + std::string(RIB_SCENE) + " --measured " + good +
+                                 " --fit grid.g.bond_emod_scale=0.3:3 --packings 0 -o " + out);
+  CHECK(r.code != 0);
+  CHECK_THAT(r.err, Contains("--packings"));
+  CHECK_FALSE(std::filesystem::exists(out + "/verdict.csv"));
+}

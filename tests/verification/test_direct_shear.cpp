@@ -10,42 +10,6 @@
 namespace fs = std::filesystem;
 using Catch::Matchers::Contains;
 
-namespace {
-
-std::string shear_scene(const std::string& name, const std::string& grid, const std::string& lib,
-                        const std::string& extra = "") {
-  const auto path = cli_dir() / name;
-  std::ofstream(path) << granular_head("6e2 MPa") << R"([grid.g]
-file = ")" << grid << R"("
-[protocol]
-test = "direct-shear"
-library = ")" << lib << R"("
-upper_length = "100 mm"
-lower_length = "120 mm"
-width = "100 mm"
-upper_height = "50 mm"
-lower_height = "50 mm"
-d50 = "20 mm"
-cu = 1.3
-dry_density = 1250
-porosity0 = 0.5
-deposit_time = "0.12 s"
-settle_time = "0.2 s"
-ubf = 0.3
-servo_gain = 4e-6
-compact_speed = 0.5
-prep_mu_factor = 0.1
-normal_stress = "25 kPa"
-stress_tolerance = 0.1
-shear_rate = "10 mm"
-ramp = "0.3 mm"
-shear_distance = "2 mm"
-)" << extra;
-  return path.string();
-}
-
-} // namespace
-
 TEST_CASE("direct shear, reduced: the aggregate alone and with a grid, every stage, servo, signs, mass", "[verification][protocol]") {
   const auto grid = preset_grid("seed001-biaxial40", "shear_grid.h5", "2", "2");
   const auto lib = ball_library();

@@ -222,8 +222,35 @@ Verdict run_diagnose(const DiagnoseOptions& o, std::vector<std::string>& written
     fail("command line", "--fit", "", "name the model's own parameters to calibrate, e.g. --fit grid.g.bond_emod_scale=0.3:3");
   const auto cands = candidates(o.candidates);
   const fs::path work = fs::temp_directory_path() / fmt::format("interlock-diagnose-{}", ::getpid());
-  ForwardModel fm(o.solver.empty() ? default_solver() : o.solver, o.scene, o.x_series, o.y_series, work.string(), o.jobs);
+  ForwardModel fm(o.solver.empty() ? default_solver() : o.solver, o.scene, o.x_series, o.y_series, work.string(), o.jobs,
+                  o.packings);
   Evaluator ev{fm, o.sets};
+  {
+    // 1. The noise: the simulation's own spread over packing seeds, at the starting values,
+    // joins the measurement's (the packings are prepared with these values).
+    std::vector<double> start;
+    for (const auto& p : base_ps)
+      start.push_back(p.start);
+    std::vector<Measured> all;
+    for (const auto* set : {&in, &held})
+      for (const auto& c : *set)
+        all.push_back(c.m);
+    if (o.packings.count > 1 || !o.packings.prepare_after.empty())
+      say(o, fmt::format("{} packing(s){}", o.packings.count,
+                         o.packings.prepare_after.empty() ? "" : ", prepared after '" + o.packings.prepare_after + "'"));
+    fm.setup(to_sets(o.sets, base_ps, start), all);
+    if (o.packings.count > 1) {
+      const auto p0 = ev.predict(base_ps, {start}, in).front();
+      const auto h0 = held.empty() ? Prediction{} : ev.predict(base_ps, {start}, held).front();
+      if (!p0.ok || (!held.empty() && !h0.ok))
+        fail(o.scene, "the model at the starting values", fmt::format("{}", fmt::join(to_sets({}, base_ps, start), " ")),
+             "a run failed: the packings' spread cannot be estimated");
+      for (size_t k = 0; k < in.size(); ++k)
+        add_model_spread(in[k].n, p0.var[k]);
+      for (size_t k = 0; k < held.size(); ++k)
+        add_model_spread(held[k].n, h0.var[k]);
+    }
+  }
   Report rep;
   rep.options = &o;
   rep.in = &in;

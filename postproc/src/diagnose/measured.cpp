@@ -255,4 +255,16 @@ Curve make_curve(Measured m, bool holdout) {
   return c;
 }
 
+void add_model_spread(Noise& n, const std::vector<double>& var) {
+  if (var.size() != n.sigma_mean.size())
+    return;
+  std::vector<double> sd;
+  for (size_t i = 0; i < var.size(); ++i) {
+    n.sigma_mean[i] = std::sqrt(n.sigma_mean[i] * n.sigma_mean[i] + var[i]);
+    sd.push_back(std::sqrt(var[i]));
+  }
+  std::nth_element(sd.begin(), sd.begin() + static_cast<long>(sd.size() / 2), sd.end());
+  n.model_sd = sd.empty() ? 0 : sd[sd.size() / 2];
+}
+
 } // namespace interlock::postproc::diagnose

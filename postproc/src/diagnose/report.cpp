@@ -205,14 +205,23 @@ void write_report(const Report& r, std::vector<std::string>& written) {
                       r.partial ? fmt::format(" (the best, `{}`, improves the fit but leaves it inconsistent with the noise)",
                                               r.partial->cand.name)
                                 : "");
-  md += "## Noise\n\n| curve | role | points | replicates | sigma = a + b abs(y) | rho (AR 1) | source |\n|---|---|---|---|---|---|---|\n";
+  md += "## Noise\n\n| curve | role | points | replicates | sigma = a + b abs(y) | rho (AR 1) | source | model spread (median SD of the packing mean) |\n|---|---|---|---|---|---|---|---|\n";
   for (const auto* set : {&in, &held})
     for (const auto& c : *set)
-      md += fmt::format("| {} | {} | {} | {} | a = {:.3g} {}, b = {:.3g} | {:.2f} | {} |\n", c.m.path,
+      md += fmt::format("| {} | {} | {} | {} | a = {:.3g} {}, b = {:.3g} | {:.2f} | {} | {:.3g} {} |\n", c.m.path,
                         c.m.holdout ? "held-out" : "in-sample", c.m.x.size(), c.n.replicates, c.n.a / c.m.y_factor,
-                        c.m.y_unit, c.n.b, c.n.rho, c.n.source);
-  md += "\nSimulation spread over packing seeds: not estimated (the scene's response has no packing; for granular "
-        "scenes vary the placement seed with --set and give the runs as replicates).\n\n";
+                        c.m.y_unit, c.n.b, c.n.rho, c.n.source, c.n.model_sd / c.m.y_factor, c.m.y_unit);
+  const Packings& pk = o.packings;
+  if (pk.count > 1)
+    md += fmt::format("\nSimulation spread over packing seeds: the model is the mean over {} packings ({} = {} to {}{}); "
+                      "the variance of that mean at the starting values is added to each point's sigma (the column "
+                      "above). The data's replicates carry the specimens' spread.\n\n",
+                      pk.count, pk.seed_key, pk.first_seed, pk.first_seed + pk.count - 1,
+                      pk.prepare_after.empty() ? "" : ", each prepared once per test condition up to the stage '" + pk.prepare_after +
+                                                          "' and every model run started from it");
+  else
+    md += "\nSimulation spread over packing seeds: one packing (--packings 1): none added. For a granular scene give "
+          "--packings N (and --prepare-after STAGE) so the model's own scatter joins the noise.\n\n";
   md += fmt::format("## Baseline fit\n\n{}; chi2/dof = {:.3f} (limit {:.3f}, {} dof).\n\n", params_text(r.base_ps, r.base),
                     r.base.chi2 / base_dof, r.limit, base_dof);
   md += "## Where model and data disagree\n\n| curve | window | sign | p (permutation) | p (Holm) | flagged |\n|---|---|---|---|---|---|\n";

@@ -4,6 +4,14 @@
 
 namespace interlock::solver {
 
+namespace {
+// The normal load (prep::declare_normal_load) and the loading that follows it.
+constexpr const char* kPulloutTestKeys =
+    "normal_stress servo_gain servo_max_speed stress_tolerance pull_rate ramp pull_distance pull_mass_scaling";
+constexpr const char* kShearTestKeys =
+    "normal_stress servo_gain servo_max_speed stress_tolerance shear_rate ramp shear_distance peak_window";
+} // namespace
+
 const std::vector<Protocol>& protocols() {
   static const std::vector<Protocol> p = {
       {"rib-tension", declare_rib_tension,
@@ -17,11 +25,11 @@ const std::vector<Protocol>& protocols() {
       {"pullout", declare_pullout,
        "pullout box with a front slot, servo normal stress on top, clamp pulled outside the box at a "
        "ramped then constant rate (seeds 000, 002, 003)",
-       build_pullout},
+       build_pullout, kPulloutTestKeys, "normal.load"},
       {"direct-shear", declare_direct_shear,
        "direct shear box, aggregate alone or a grid-aggregate interface: upper box fixed over a longer "
        "lower box moved at a ramped then constant rate, servo normal stress on top (seed 001)",
-       build_direct_shear},
+       build_direct_shear, kShearTestKeys, "normal.load"},
       {"triaxial", declare_triaxial,
        "repeated-load triaxial: a cylinder in a radial-only segmented membrane at the confining stress, a "
        "haversine deviator on the top platen, permanent settlement per cycle, grid or none (seed 004)",

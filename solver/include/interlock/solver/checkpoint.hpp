@@ -29,4 +29,12 @@ void save_checkpoint(const std::string& path, const Engine& e, const RunProgress
 // Throws Error if the file is not a checkpoint of this scene.
 void load_checkpoint(const std::string& path, Engine& e, RunProgress& r, const std::string& scene_text);
 
+// A prepared state: the same content, identified not by the whole scene but by `identity`
+// (one "key = value" line per thing a later run must share with the preparing one).
+void save_state(const std::string& path, const Engine& e, const RunProgress& r, const std::string& identity);
+// The identity text stored in a state (throws when `path` is not a state).
+std::string state_identity(const std::string& path);
+// Throws Error naming the first line of `identity` the state's differs in.
+void load_state(const std::string& path, Engine& e, RunProgress& r, const std::string& identity);
+
 } // namespace interlock::solver

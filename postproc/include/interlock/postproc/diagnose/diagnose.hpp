@@ -4,6 +4,7 @@
 // "indistinguishable" / "unattributed" / that nothing is missing), add it, refit, and report the
 // gap before and after.
 #include "interlock/postproc/diagnose/fit.hpp"
+#include "interlock/postproc/diagnose/forward.hpp"
 #include "interlock/postproc/diagnose/measured.hpp"
 
 #include <string>
@@ -16,6 +17,7 @@ struct DiagnoseOptions {
   std::vector<std::string> measured, holdout, fit, candidates, sets;
   int jobs = 2, perms = 999, top = 3, max_evals = 40;
   double alpha = 0.01;           // family-wise level of the localisation
+  Packings packings;             // granular scenes: the model averaged over packing seeds
   bool quiet = false, plots = true;
 };
 

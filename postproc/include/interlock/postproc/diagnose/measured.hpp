@@ -36,7 +36,10 @@ struct Noise {
   double a = 0, b = 0, rho = 0;
   int replicates = 1;
   std::string source;             // "replicates", "stated", "assumed"
+  double model_sd = 0;            // median SD of the model's packing mean, SI (0: one packing)
 };
+// Adds the model's own variance (of its mean over packings, per point) to sigma_mean.
+void add_model_spread(Noise& n, const std::vector<double>& var);
 Noise estimate_noise(const Measured& m);
 
 // Whitened residuals: (model - mean) / sigma_mean, decorrelated with the AR(1) rho.

@@ -16,6 +16,12 @@ struct Protocol {
   void (*declare)(ParamSet&);
   const char* doc;
   void (*build)(Setup&, const Scene&); // walls, stages, series; bodies come in its stages
+  // Keys that act only from the stage `test_from` on (the loading after the specimen's
+  // preparation): a run started from a state saved before that stage (`[run] start_from`) may
+  // differ from the preparing run in these, and in the contact laws and contact effects, but in
+  // no other key.
+  const char* test_keys = "";
+  const char* test_from = "";
 };
 
 const std::vector<Protocol>& protocols();

@@ -1,0 +1,117 @@
+#include "interlock/solver/prepared_state.hpp"
+
+#include "interlock/core/error.hpp"
+#include "interlock/solver/effects.hpp"
+#include "interlock/solver/protocols/protocol.hpp"
+
+#include <algorithm>
+#include <cstdio>
+#include <sstream>
+
+namespace interlock::solver {
+namespace {
+
+// The lines of `p.to_toml()` prefixed with `prefix`, leaving out the keys in `skip`.
+std::string lines(const std::string& prefix, const ParamSet& p, const std::vector<std::string>& skip = {}) {
+  std::istringstream in(p.to_toml());
+  std::string out;
+  for (std::string l; std::getline(in, l);) {
+    const auto q = l.find('"', 1);
+    const std::string key = q == std::string::npos ? l : l.substr(1, q - 1);
+    if (std::find(skip.begin(), skip.end(), key) == skip.end())
+      out += prefix + l + "\n";
+  }
+  return out;
+}
+
+std::vector<std::string> words(const std::string& s) {
+  std::istringstream in(s);
+  std::vector<std::string> w;
+  for (std::string x; in >> x;)
+    w.push_back(x);
+  return w;
+}
+
+} // namespace
+
+std::string preparation_identity(const Setup& st, const Scene& sc, int saved_after) {
+  std::string id = "saved after stage = " + std::to_string(saved_after + 1) + "\n";
+  id += "protocol = " + sc.protocol + "\n";
+  if (!sc.protocol.empty()) {
+    const Protocol& pr = find_protocol(sc.protocol, sc.path);
+    int from = static_cast<int>(st.stages.size());
+    for (size_t k = 0; k < st.stages.size(); ++k)
+      if (st.stages[k].name == pr.test_from)
+        from = static_cast<int>(k);
+    id += lines("protocol.", sc.protocol_params, saved_after < from ? words(pr.test_keys) : std::vector<std::string>{});
+  }
+  id += lines("run.", sc.run,
+              {"duration", "threads", "frame_interval", "series_interval", "checkpoint_interval", "save_state",
+               "save_state_after", "start_from"});
+  for (const auto& s : sc.sections)
+    if (s.kind != "contact")
+      id += lines(s.kind + "." + s.name + ".", s.params);
+  for (const auto& r : effects())
+    if (r.on_grid)
+      for (const auto& q : r.params)
+        id += "effects." + std::string(q.key) + " = " + sc.effects.value_text(q.key) + "\n";
+  std::string walls;
+  for (const auto& w : st.engine.walls)
+    walls += " " + w.name;
+  id += "walls =" + walls + "\n";
+  for (size_t k = 0; k < st.stages.size(); ++k)
+    id += "stage " + std::to_string(k + 1) + " = " + st.stages[k].name + "\n";
+  return id;
+}
+
+int save_state_stage(const Setup& st, const Scene& sc) {
+  const std::string name = sc.run.get_text("save_state_after");
+  const bool has_file = !sc.run.get_text("save_state").empty();
+  if (name.empty() != !has_file)
+    fail(sc.path + " [run]", has_file ? "save_state_after" : "save_state", "",
+         "save_state (the file) and save_state_after (the stage) go together");
+  if (name.empty())
+    return -1;
+  std::string known;
+  for (size_t k = 0; k < st.stages.size(); ++k) {
+    if (st.stages[k].name == name)
+      return static_cast<int>(k);
+    known += (known.empty() ? "" : ", ") + st.stages[k].name;
+  }
+  fail(sc.path + " [run]", "save_state_after", name, "no such stage in this run (stages: " + known + ")");
+}
+
+void start_from_state(Setup& st, const Scene& sc, RunProgress& rp) {
+  const std::string path = sc.run.get_text("start_from");
+  const ContactTable table = st.engine.table; // this scene's laws and contact effects
+  RunProgress saved;
+  const std::string stored = state_identity(path);
+  int after = -1;
+  if (std::sscanf(stored.c_str(), "saved after stage = %d", &after) != 1)
+    fail(path, "a prepared state without its stage line: not written by this build");
+  load_state(path, st.engine, saved, preparation_identity(st, sc, after - 1));
+  if (saved.stage >= static_cast<int>(st.stages.size()))
+    fail(path, "a state after the last stage: nothing left to run");
+  // Continuing with the state's own laws is the uninterrupted run, bit for bit; other laws keep
+  // the state's step unless they need a shorter one.
+  auto eq = [](const contact::LinearParams& a, const contact::LinearParams& b) {
+    return a.deformability == b.deformability && a.kn == b.kn && a.ks == b.ks && a.emod == b.emod &&
+           a.kappa == b.kappa && a.gamma_n == b.gamma_n && a.mu == b.mu && a.rolling == b.rolling && a.mu_r == b.mu_r;
+  };
+  bool same = table.n == st.engine.table.n;
+  for (size_t k = 0; same && k < table.p.size(); ++k)
+    same = eq(table.p[k], st.engine.table.p[k]);
+  st.engine.table = table;
+  st.report = saved.report;
+  if (!same) {
+    st.engine.dt = std::min(st.engine.dt, st.dt_fixed > 0 ? st.dt_fixed : st.engine.critical_dt(st.dt_safety));
+    report_set(st.report, "start_from.dt [s]", st.engine.dt);
+  }
+  rp.stage = saved.stage;
+  rp.stage_entered = false;
+  rp.step = 0;
+  rp.frames = 0;
+  rp.next_frame = rp.next_series = rp.next_checkpoint = st.engine.time;
+}
+
+} // namespace interlock::solver

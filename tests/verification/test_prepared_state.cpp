@@ -1,0 +1,90 @@
+// Prepared states ([run] save_state / start_from): a specimen prepared once and sheared from its
+// saved state ends exactly where the uninterrupted run does; what may differ (contact laws,
+// contact effects, the loading keys before they act) is accepted and takes effect; anything else
+// is refused naming the key; bad keys and files end in one line and write nothing.
+#include "protocol_helpers.hpp"
+#include "run_helpers.hpp"
+
+#include <catch2/catch.hpp>
+#include <cmath>
+
+namespace fs = std::filesystem;
+using Catch::Matchers::Contains;
+
+namespace {
+std::string scene() {
+  static const std::string s = shear_scene("state_shear.toml", preset_grid("seed001-biaxial40", "state_grid.h5", "2", "2"),
+                                           ball_library(), "grid = \"none\"\n");
+  return s;
+}
+std::string path(const std::string& name) { return (cli_dir() / name).string(); }
+Run run(const std::string& out, const std::string& sets) { return solver(scene() + " -q -o " + path(out) + " " + sets); }
+std::string save(const std::string& file, const std::string& stage) {
+  return "--set run.save_state=" + path(file) + " --set run.save_state_after=" + stage;
+}
+std::string from(const std::string& file) { return "--set run.start_from=" + path(file); }
+} // namespace
+
+TEST_CASE("prepared state: sheared from the saved specimen, the run ends bit for bit where the uninterrupted one does", "[verification][protocol][state]") {
+  Run r = run("state_whole.h5", "");
+  REQUIRE(r.code == 0);
+  r = run("state_prep.h5", save("walls.state", "walls.removed"));
+  INFO(r.err);
+  REQUIRE(r.code == 0);
+  REQUIRE(fs::exists(path("walls.state")));
+  // The preparing run ends after the stage it saved.
+  CHECK(column(path("state_prep.h5"), "stage [-]").back() == 4);
+  r = run("state_cont.h5", from("walls.state"));
+  INFO(r.err);
+  REQUIRE(r.code == 0);
+  const auto a = last_positions(path("state_whole.h5")), b = last_positions(path("state_cont.h5"));
+  REQUIRE(a.size() == b.size());
+  CHECK(a == b);
+  CHECK(report_value(path("state_cont.h5"), "shear.peak_force [N]") ==
+        report_value(path("state_whole.h5"), "shear.peak_force [N]"));
+  // The continued run's series start at its first stage, and it keeps the preparation's figures.
+  CHECK(column(path("state_cont.h5"), "stage [-]").front() == 5);
+  CHECK(report_value(path("state_cont.h5"), "upper.compact.target_reached [-]") == 1);
+
+  { // contact laws, contact effects and the loading keys may differ, and act
+    r = run("state_mu.h5", from("walls.state") + " --set contact.agg.mu=0.3 --set effects.rolling_mu=0.1"
+                                                  " --set protocol.normal_stress=40kPa");
+    INFO(r.err);
+    REQUIRE(r.code == 0);
+    CHECK(report_value(path("state_mu.h5"), "specimen.plate_stress [Pa]") == Approx(40e3).epsilon(0.1));
+    CHECK(report_value(path("state_mu.h5"), "shear.peak_force [N]") !=
+          report_value(path("state_whole.h5"), "shear.peak_force [N]"));
+  }
+  { // a preparation key, or a loading key that already acted, is refused, naming it; nothing written
+    r = run("state_bad.h5", from("walls.state") + " --set protocol.dry_density=1300");
+    CHECK(r.code != 0);
+    CHECK_THAT(r.err, Contains("dry_density") && Contains("prepared by a different scene"));
+    r = run("state_load.h5", save("load.state", "normal.load"));
+    REQUIRE(r.code == 0);
+    r = run("state_bad.h5", from("load.state") + " --set protocol.normal_stress=40kPa");
+    CHECK(r.code != 0);
+    CHECK_THAT(r.err, Contains("normal_stress"));
+    r = run("state_bad.h5", from("load.state") + " --set protocol.shear_distance=1mm");
+    CHECK(r.code != 0);
+    CHECK_THAT(r.err, Contains("shear_distance"));
+    CHECK_FALSE(fs::exists(path("state_bad.h5")));
+  }
+}
+
+TEST_CASE("prepared state: bad keys and files end in one line naming them, with nothing written", "[protocol][state][errors]") {
+  Run r = run("state_err.h5", save("x.state", "no.such.stage"));
+  CHECK(r.code != 0);
+  CHECK_THAT(r.err, Contains("save_state_after") && Contains("no.such.stage") && Contains("walls.removed"));
+  r = run("state_err.h5", "--set run.save_state=" + path("x.state"));
+  CHECK(r.code != 0);
+  CHECK_THAT(r.err, Contains("save_state_after"));
+  r = run("state_err.h5", from("missing.state"));
+  CHECK(r.code != 0);
+  CHECK_THAT(r.err, Contains("missing.state") && Contains("does not exist"));
+  std::ofstream(path("junk.state")) << "not a state";
+  r = run("state_err.h5", from("junk.state"));
+  CHECK(r.code != 0);
+  CHECK_THAT(r.err, Contains("junk.state"));
+  CHECK_FALSE(fs::exists(path("state_err.h5")));
+  CHECK_FALSE(fs::exists(path("x.state")));
+}
