@@ -1,5 +1,7 @@
 #include "interlock/solver/neighbors.hpp"
 
+#include "interlock/core/error.hpp"
+
 #include <algorithm>
 #include <cmath>
 
@@ -90,10 +92,24 @@ void NeighborList::build(const Particles& p, const std::function<bool(int, int)>
     lo[1] = std::min(lo[1], q.y), hi[1] = std::max(hi[1], q.y);
     lo[2] = std::min(lo[2], q.z), hi[2] = std::max(hi[2], q.z);
   }
-  const double cell = 2 * rmax + skin;
-  long dim[3];
   for (int k = 0; k < 3; ++k)
-    dim[k] = std::max(1L, static_cast<long>((hi[k] - lo[k]) / cell) + 1);
+    if (!std::isfinite(lo[k]) || !std::isfinite(hi[k]))
+      fail("solver", "the run diverged: a sphere's position is not finite (step too long for the stiffest "
+                     "contact or bond: lower [run] dt_safety or set a smaller dt)");
+  // Cells at least the interaction range; larger (still correct, only slower) when the spheres
+  // are spread so thinly that the grid would dwarf their number.
+  double cell = 2 * rmax + skin;
+  long dim[3];
+  for (;;) {
+    double cells = 1;
+    for (int k = 0; k < 3; ++k) {
+      dim[k] = std::max(1L, static_cast<long>(std::min((hi[k] - lo[k]) / cell, 1e9)) + 1);
+      cells *= static_cast<double>(dim[k]);
+    }
+    if (cells <= 64.0 * static_cast<double>(n) + 4096)
+      break;
+    cell *= 2;
+  }
   const size_t ncell = static_cast<size_t>(dim[0] * dim[1] * dim[2]);
   std::vector<std::int32_t> cstart(ncell + 1, 0), cof(n), members(n);
   for (size_t i = 0; i < n; ++i) {

@@ -162,6 +162,20 @@ TEST_CASE("bad scenes: one line naming the key, non-zero exit, no run file", "[s
   CHECK_THAT(m.err, Contains("/nonexistent/scene.toml"));
 }
 
+TEST_CASE("spheres thrown kilometres apart (a step far too long, no damping) do not exhaust the neighbour grid", "[solver]") {
+  // Before the grid's cells grew with the spread, this run ended in std::bad_alloc.
+  const auto out = (cli_dir() / "thrown.h5").string();
+  const Run r = solver(scene("thrown.toml", "0.5 s", 1, "") + " -q -o " + out + " --set run.dt=5e-3 --set run.local_damping=0");
+  INFO(r.err);
+  CHECK(r.code == 0);
+  REQUIRE(fs::exists(out));
+  const auto pos = last_positions(out);
+  double far = 0;
+  for (double x : pos)
+    far = std::max(far, std::abs(x));
+  CHECK(far > 100); // metres: the grid would have needed ~1e16 cells of 5.5 mm
+}
+
 TEST_CASE("membrane segments servo a packing to the confining stress, and density scaling",
           "[verification][solver]") {
   const std::string text = R"(
