@@ -13,6 +13,7 @@
 #include <algorithm>
 #include <cmath>
 #include <iostream>
+#include <iterator>
 
 using namespace proof;
 
@@ -194,4 +195,20 @@ TEST_CASE("diagnose control: a confounded pair (viscosity, prestrain at one rate
   }
   std::cout << fmt::format("diagnose control, confounded pair: indistinguishable {}/{}\n", ok, n);
   CHECK(ok == n);
+}
+
+TEST_CASE("diagnose: a baseline parameter pressed against its bound is reported", "[diagnose][cli]") {
+  // The shipped demo curves want a bond modulus scale near 1.15; allowed at most 0.5.
+  const auto grid = rib_grid("bound_grid.h5");
+  const std::string out = (cli_dir() / "bound").string();
+  const std::string cmd = std::string(POSTPROC_EXE) + " diagnose --scene " + RIB_SCENE + " --set grid.g.file=" + grid +
+                          " --measured " + DATA_DIR + "/diagnose/rib_md.csv --fit grid.g.bond_emod_scale=0.3:0.5:0.4 --solver " +
+                          SOLVER_EXE + " --candidates bond_breakage --top 1 --max-evals 10 --no-plots -q -o " + out;
+  REQUIRE(std::system(cmd.c_str()) == 0);
+  const auto v = read_kv(out + "/verdict.csv");
+  CHECK(num(v, "baseline.grid.g.bond_emod_scale") == Approx(0.5).epsilon(0.01));
+  CHECK(v.at("baseline_at_bound") == "grid.g.bond_emod_scale");
+  std::ifstream md(out + "/report.md");
+  const std::string text((std::istreambuf_iterator<char>(md)), {});
+  CHECK_THAT(text, Catch::Matchers::Contains("against its bound"));
 }

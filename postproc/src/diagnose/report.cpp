@@ -113,6 +113,15 @@ void write_report(const Report& r, std::vector<std::string>& written) {
   vc += fmt::format("baseline_chi2_dof,{:.6g}\nchi2_dof_limit,{:.6g}\n", r.base.chi2 / base_dof, r.limit);
   for (size_t k = 0; k < r.base_ps.size(); ++k)
     vc += fmt::format("baseline.{},{:.9g}\n", r.base_ps[k].key, r.base.value[k]);
+  // A baseline parameter pressed against its bound: the model may not reach the data within
+  // the range the user allowed, whatever the verdict (within 1 % of the range, in the fit's unit box).
+  std::vector<std::string> at_bound;
+  for (size_t k = 0; k < r.base_ps.size(); ++k) {
+    const double u = r.base_ps[k].to_unit(r.base.value[k]);
+    if (u < 0.01 || u > 0.99)
+      at_bound.push_back(r.base_ps[k].key);
+  }
+  vc += fmt::format("baseline_at_bound,{}\n", fmt::join(at_bound, " "));
   if (!held.empty())
     vc += fmt::format("baseline_heldout_chi2_point,{:.6g}\n", r.base_held_chi2 / static_cast<double>([&] {
                         size_t n = 0;
@@ -191,6 +200,10 @@ void write_report(const Report& r, std::vector<std::string>& written) {
                     }(),
                     r.runs, r.failures);
   md += "## Verdict\n\n";
+  if (!at_bound.empty())
+    md += fmt::format("**Note**: the baseline fit pressed `{}` against its bound: within the allowed range the model "
+                      "may not reach the data (widen the range, or read the verdict below with that in mind).\n\n",
+                      fmt::join(at_bound, "`, `"));
   if (r.verdict.kind == "none")
     md += "**No discrepancy**: the baseline fit is consistent with the noise and no region is flagged; no effect is named.\n\n";
   else if (r.verdict.kind == "named")
