@@ -301,9 +301,11 @@ Verdict run_diagnose(const DiagnoseOptions& o, std::vector<std::string>& written
     out.cand = cands[c];
     out.ps = cand_ps[c];
     size_t best_probe = 0;
+    out.applicable = false;
     for (size_t k = 0; k < probe_r[c].size(); ++k) {
       if (probe_r[c][k].size() != rep.base.residual.size())
         continue;
+      out.applicable = true;
       const double s = score(rep.base.residual, rep.base.jacobian, probe_r[c][k] - rep.base.residual, cands[c].two_sided);
       if (s > out.score)
         out.score = s, best_probe = k;
@@ -312,7 +314,9 @@ Verdict run_diagnose(const DiagnoseOptions& o, std::vector<std::string>& written
     out.start.insert(out.start.end(), cands[c].probes[best_probe].begin(), cands[c].probes[best_probe].end());
     rep.outcomes.push_back(out);
   }
-  std::stable_sort(rep.outcomes.begin(), rep.outcomes.end(), [](const Outcome& a, const Outcome& b) { return a.score > b.score; });
+  std::stable_sort(rep.outcomes.begin(), rep.outcomes.end(), [](const Outcome& a, const Outcome& b) {
+    return a.applicable != b.applicable ? a.applicable : a.score > b.score;
+  });
 
   // 5. Refit the best few, when there is a discrepancy to explain.
   Verdict v;
@@ -408,6 +412,8 @@ Verdict run_diagnose(const DiagnoseOptions& o, std::vector<std::string>& written
   std::stable_sort(rep.outcomes.begin(), rep.outcomes.end(), [](const Outcome& a, const Outcome& b) {
     if (a.fitted != b.fitted)
       return a.fitted;
+    if (a.applicable != b.applicable)
+      return a.applicable;
     return a.fitted ? a.evidence() < b.evidence() : a.score > b.score;
   });
   for (const auto& out : rep.outcomes) {

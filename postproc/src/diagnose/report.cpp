@@ -139,8 +139,13 @@ void write_report(const Report& r, std::vector<std::string>& written) {
       vc += fmt::format("improved_heldout_chi2_point,{:.6g}\n", imp->held_chi2 / static_cast<double>(nh));
     }
   }
-  for (size_t k = 0; k < r.outcomes.size(); ++k)
+  std::vector<std::string> na;
+  for (size_t k = 0; k < r.outcomes.size(); ++k) {
     vc += fmt::format("rank.{},{}\n", k + 1, r.outcomes[k].cand.name);
+    if (!r.outcomes[k].applicable)
+      na.push_back(r.outcomes[k].cand.name);
+  }
+  vc += fmt::format("not_applicable,{}\n", fmt::join(na, " "));
   vc += fmt::format("solver_runs,{}\nsolver_failures,{}\n", r.runs, r.failures);
   write_text(dir / "verdict.csv", vc, written);
 
@@ -256,6 +261,9 @@ void write_report(const Report& r, std::vector<std::string>& written) {
       md += fmt::format(" {:.3f} | {:.1f} | {:.1f} | {} | {} | {} | {} | {} |\n", x.fr.chi2 / x.dof, x.lr, x.bic - r.base_bic,
                         held.empty() ? std::string("-") : fmt::format("{:.1f}", x.held_chi2), x.clear ? "yes" : "no",
                         x.supported ? "yes" : "no", x.consistent ? "yes" : "no", params_text(x.ps, x.fr));
+    else if (!x.applicable)
+      md += " - | - | - | - | - | - | - | not applicable: every probe run failed (it cannot act in this scene, e.g. a "
+            "bond effect without bonds or from a prepared state) |\n";
     else
       md += " - | - | - | - | - | - | - | not refitted |\n";
   }

@@ -15,6 +15,7 @@ struct Outcome {
   std::vector<FitParam> ps;       // baseline parameters, then the effect's
   std::vector<double> start;
   double score = 0;               // chi2 reduction along its projected sensitivity
+  bool applicable = true;         // false: every probe run failed (the effect cannot act in this scene)
   bool fitted = false, clear = false, supported = false, consistent = false;
   FitResult fr;
   double lr = 0, bic = 0, held_chi2 = 0;
