@@ -2,6 +2,7 @@
 
 #include "interlock/core/atomic_file.hpp"
 #include "interlock/core/error.hpp"
+#include "interlock/core/hash.hpp"
 
 #include <cstring>
 #include <fstream>
@@ -61,13 +62,6 @@ struct In {
       fail(path, "truncated checkpoint");
   }
 };
-
-std::uint64_t hash(const std::string& s) {
-  std::uint64_t h = 1469598103934665603ull;
-  for (unsigned char c : s)
-    h = (h ^ c) * 1099511628211ull;
-  return h;
-}
 
 template <class IO, class P> void particles(IO& io, P& p) {
   io.vec(p.pos);
@@ -217,18 +211,18 @@ template <class Check> void load(const std::string& path, Engine& e, RunProgress
 } // namespace
 
 void save_checkpoint(const std::string& path, const Engine& e, const RunProgress& r, const std::string& scene_text) {
-  save(path, e, r, hash(scene_text), "");
+  save(path, e, r, fnv1a(scene_text), "");
 }
 
 void load_checkpoint(const std::string& path, Engine& e, RunProgress& r, const std::string& scene_text) {
   load(path, e, r, [&](std::uint64_t h, const std::string&) {
-    if (h != hash(scene_text))
+    if (h != fnv1a(scene_text))
       fail(path, "checkpoint of a different scene: the scene file changed since the run started");
   });
 }
 
 void save_state(const std::string& path, const Engine& e, const RunProgress& r, const std::string& identity) {
-  save(path, e, r, hash(identity), identity);
+  save(path, e, r, fnv1a(identity), identity);
 }
 
 std::string state_identity(const std::string& path) {
@@ -247,7 +241,7 @@ void load_state(const std::string& path, Engine& e, RunProgress& r, const std::s
   load(path, e, r, [&](std::uint64_t h, const std::string& stored) {
     if (stored.empty())
       fail(path, "a checkpoint, not a prepared state (save_state)");
-    if (h != hash(identity))
+    if (h != fnv1a(identity))
       fail(path, "prepared by a different scene: " + first_difference(stored, identity));
   });
 }

@@ -1,6 +1,7 @@
 #include "interlock/postproc/diagnose/forward.hpp"
 
 #include "interlock/core/error.hpp"
+#include "interlock/core/hash.hpp"
 #include "interlock/postproc/run_file.hpp"
 
 #include <algorithm>
@@ -106,13 +107,6 @@ std::string command(const std::string& solver, const std::string& scene, const s
 std::string slurp(const std::string& path) {
   std::ifstream f(path, std::ios::binary);
   return std::string(std::istreambuf_iterator<char>(f), {});
-}
-
-std::uint64_t fnv1a(const std::string& s) {
-  std::uint64_t h = 1469598103934665603ull;
-  for (unsigned char c : s)
-    h = (h ^ c) * 1099511628211ull;
-  return h;
 }
 
 std::string first_line(const std::string& path) {
