@@ -3,11 +3,14 @@
 // 5170 1/s x m_eff, mu = 0.5, tangential history), no local damping, dt = 1.3e-5 s, skin 1 mm;
 // 500 untimed steps, then the timed steps. Prints particle-steps per second, the mean contacts
 // per particle (2 x sphere-sphere contacts / N) and the memory per sphere.
+// N beyond the shared states, a multiple of 50,000 (the linear-cost check at 10^6), is the
+// 50,000 state laid side by side (20 copies, 4 x 5, for 10^6), 300 timed steps.
 // Usage: bench_solver [--threads T] [--repeat R] N [N ...]   (default 2000 10000 50000)
 #include "interlock/solver/engine.hpp"
 
 #include <algorithm>
 #include <chrono>
+#include <cmath>
 #include <cstdio>
 #include <cstdlib>
 #include <filesystem>
@@ -39,18 +42,26 @@ long rss_kb() {
   return 0;
 }
 
-Engine setup(const std::string& path) {
+// The start state, laid tx x ty times side by side (the columns' walls between the copies
+// removed: spheres that touched them now touch their neighbours' at zero overlap).
+Engine setup(const std::string& path, int tx = 1, int ty = 1) {
   std::ifstream in(path);
   std::string first;
   std::getline(in, first);
-  double L = 0, H = 0;
-  std::sscanf(first.c_str(), "# L=%lf H=%lf", &L, &H);
+  double L0 = 0, H = 0;
+  std::sscanf(first.c_str(), "# L=%lf H=%lf", &L0, &H);
   Engine e;
   double x, y, z, r;
-  while (in >> x >> y >> z >> r) {
-    const double m = 2650.0 * 4.0 / 3.0 * 3.14159265358979323846 * r * r * r;
-    e.p.add({x, y, z, 0}, r, m, 0, -1);
-  }
+  std::vector<V4> one;
+  while (in >> x >> y >> z >> r)
+    one.push_back({x, y, z, r});
+  for (int a = 0; a < tx; ++a)
+    for (int b = 0; b < ty; ++b)
+      for (const auto& q : one) {
+        const double m = 2650.0 * 4.0 / 3.0 * 3.14159265358979323846 * q.w * q.w * q.w;
+        e.p.add({q.x + a * L0, q.y + b * L0, q.z, 0}, q.w, m, 0, -1);
+      }
+  const double Lx = tx * L0, Ly = ty * L0;
   contact::LinearParams c;
   c.kn = c.ks = 1e5;
   c.gamma_n = 5170;
@@ -67,9 +78,9 @@ Engine setup(const std::string& path) {
   };
   wall("floor", {0, 0, 0, 0}, {0, 0, 1, 0});
   wall("x0", {0, 0, 0, 0}, {1, 0, 0, 0});
-  wall("x1", {L, 0, 0, 0}, {-1, 0, 0, 0});
+  wall("x1", {Lx, 0, 0, 0}, {-1, 0, 0, 0});
   wall("y0", {0, 0, 0, 0}, {0, 1, 0, 0});
-  wall("y1", {0, L, 0, 0}, {0, -1, 0, 0});
+  wall("y1", {0, Ly, 0, 0}, {0, -1, 0, 0});
   return e;
 }
 
@@ -90,18 +101,28 @@ int main(int argc, char** argv) {
   if (ns.empty())
     ns = {2000, 10000, 50000};
   for (int n : ns) {
-    const std::string path = find_start(n);
+    // N beyond the shared states (the linear-cost check at 10^6): copies of the 50,000 one.
+    int tx = 1, ty = 1;
+    std::string path = find_start(n);
+    if (path.empty() && n > 50000 && n % 50000 == 0) {
+      const int c = n / 50000;
+      tx = static_cast<int>(std::sqrt(static_cast<double>(c)));
+      while (c % tx != 0)
+        --tx;
+      ty = c / tx;
+      path = find_start(50000);
+    }
     if (path.empty()) {
       std::printf("bench_solver: N=%d: ../shared/bench/start_%d.txt absent: skipped\n", n, n);
       continue;
     }
-    const long steps = std::getenv("BENCH_STEPS") ? std::atol(std::getenv("BENCH_STEPS")) : n <= 2000 ? 50000 : n <= 10000 ? 10000 : 3000;
+    const long steps = std::getenv("BENCH_STEPS") ? std::atol(std::getenv("BENCH_STEPS")) : n <= 2000 ? 50000 : n <= 10000 ? 10000 : n <= 50000 ? 3000 : 300;
     std::vector<double> rates;
-    double cpp = 0, kb = 0;
+    double cpp = 0, kb = 0, epp = 0;
     long builds = 0;
     for (int r = 0; r < repeat; ++r) {
       const long before = rss_kb();
-      Engine e = setup(path);
+      Engine e = setup(path, tx, ty);
       e.threads = threads;
       for (int s = 0; s < 500; ++s)
         e.step();
@@ -113,13 +134,16 @@ int main(int argc, char** argv) {
       const double sec = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
       rates.push_back(static_cast<double>(e.p.size()) * steps / sec);
       cpp = 2.0 * e.sphere_contacts() / e.p.size();
+      epp = static_cast<double>(e.nl.entries()) / e.p.size();
       builds = e.nl.builds - b0;
     }
     std::sort(rates.begin(), rates.end());
+    if (tx * ty > 1)
+      std::printf("bench_solver: N=%d is start_50000 laid %d x %d\n", n, tx, ty);
     std::printf("bench_solver: N=%d threads=%d steps=%ld: %.2f M particle-steps/s (median of %d; "
-                "min %.2f max %.2f), contacts/particle %.3f, rebuilds %ld, memory %.0f B/sphere\n",
+                "min %.2f max %.2f), contacts/particle %.3f, neighbour entries/particle %.2f, rebuilds %ld, memory %.0f B/sphere\n",
                 n, threads, steps, rates[rates.size() / 2] / 1e6, repeat, rates.front() / 1e6,
-                rates.back() / 1e6, cpp, builds, kb);
+                rates.back() / 1e6, cpp, epp, builds, kb);
   }
   return 0;
 }

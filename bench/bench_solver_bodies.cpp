@@ -1,6 +1,7 @@
 // Benchmark (not a test): the solver on what our users run. (1) 10,000 ten-sphere clumps
-// settling under gravity in a box (the clump library written here, the scene through the same
-// path as `solver`); (2) a 1 m x 1 m one-layer 65 mm biaxial grid from gridgen dropped on a
+// settled under gravity in a box (the clump library written here, the scene through the same
+// path as `solver`): placed in the bottom 0.1 m, settled for 0.3 s (untimed), then timed at rest
+// in contact; (2) a 1 m x 1 m one-layer 65 mm biaxial grid from gridgen dropped on a
 // floor (bond loop). Prints sphere-steps/s, body- or bond-steps/s and memory per sphere.
 #include "interlock/core/clumps.hpp"
 #include "interlock/core/specimen_io.hpp"
@@ -44,17 +45,29 @@ int main(int argc, char** argv) {
   const std::string scene = "[run]\nduration = \"1 s\"\nlocal_damping = 0.7\n[material.agg]\ndensity = 2650\n"
                             "[contact.default]\nemod = \"50 MPa\"\nmu = 0.5\n"
                             "[clumps.bed]\nfile = \"" + (dir / "ten.h5").string() + "\"\ncount = 10000\n"
-                            "region_lo = [0, 0, 0]\nregion_hi = [0.4, 0.4, 1.2]\nseed = 2\n"
+                            "region_lo = [0, 0, 0]\nregion_hi = [0.4, 0.4, 0.1]\nseed = 2\n"
                             "[wall.floor]\nmaterial = \"agg\"\n[wall.x0]\nnormal = [1, 0, 0]\nmaterial = \"agg\"\n"
                             "[wall.x1]\npoint = [0.4, 0, 0]\nnormal = [-1, 0, 0]\nmaterial = \"agg\"\n"
                             "[wall.y0]\nnormal = [0, 1, 0]\nmaterial = \"agg\"\n"
                             "[wall.y1]\npoint = [0, 0.4, 0]\nnormal = [0, -1, 0]\nmaterial = \"agg\"\n";
   Setup st = build_setup(parse_scene(scene, "bench clumps"));
   st.engine.threads = threads;
-  run_steps(st.engine, 2000); // let them fall into contact
+  const long settle = static_cast<long>(0.3 / st.engine.dt);
+  const double settle_sec = run_steps(st.engine, settle); // fall into contact and come to rest
+  const auto walls_touching = [&] {
+    size_t c = 0;
+    for (const auto& w : st.engine.walls)
+      for (const auto& h : w.fs)
+        c += h.w != 0;
+    return c;
+  };
+  std::printf("bench_solver_bodies: clumps settled for 0.3 s (%ld steps, %.0f s): unbalanced force ratio %.3g, "
+              "%.2f sphere-sphere contacts per clump, %zu wall contacts\n",
+              settle, settle_sec, st.engine.unbalanced_force_ratio(),
+              static_cast<double>(st.engine.sphere_contacts()) * 2 / st.engine.clumps.size(), walls_touching());
   const long steps = 2000;
   const double sec = run_steps(st.engine, steps);
-  std::printf("bench_solver_bodies: 10,000 ten-sphere clumps, threads %d: %.2f M sphere-steps/s, "
+  std::printf("bench_solver_bodies: 10,000 ten-sphere clumps at rest, threads %d: %.2f M sphere-steps/s, "
               "%.2f M clump-steps/s, %zu contacts (dt %.3g s)\n",
               threads, st.engine.p.size() * steps / sec / 1e6, st.engine.clumps.size() * steps / sec / 1e6,
               st.engine.sphere_contacts(), st.engine.dt);

@@ -1,5 +1,5 @@
 add_library(interlock_solver
-  src/particles.cpp src/neighbors.cpp src/walls.cpp src/interactions.cpp src/integrate.cpp
+  src/particles.cpp src/neighbors.cpp src/walls.cpp src/interactions.cpp src/pair_forces.cpp src/integrate.cpp
   src/engine.cpp src/contact/parallel_bond.cpp src/contact/registry.cpp src/bodies/grid.cpp src/bodies/clump.cpp src/scene.cpp src/setup.cpp src/checkpoint.cpp src/prepared_state.cpp src/runner.cpp
   src/placement.cpp src/protocols/registry.cpp src/protocols/rib_tension.cpp src/protocols/pullout.cpp src/protocols/prep.cpp src/protocols/grid_place.cpp
   src/protocols/layered.cpp src/protocols/direct_shear.cpp src/protocols/aperture_extension.cpp
@@ -7,7 +7,19 @@ add_library(interlock_solver
 
 target_include_directories(interlock_solver PUBLIC include)
 target_link_libraries(interlock_solver PUBLIC interlock_core OpenMP::OpenMP_CXX PRIVATE tomlplusplus::tomlplusplus)
-target_compile_options(interlock_solver PRIVATE -O3 -march=x86-64-v2)
+# The contact loop is vectorised: AVX2 and FMA (x86-64-v3) when the building machine has them
+# (the build is on the machine that runs it), else x86-64-v2. -fno-math-errno and
+# -fno-trapping-math let the compiler vectorise sqrt and the branch-free selects; no fused
+# multiply-adds (-ffp-contract=off), so the results are the same IEEE ones with or without AVX2.
+include(CheckCXXSourceRuns)
+check_cxx_source_runs("int main() { return __builtin_cpu_supports(\"avx2\") && __builtin_cpu_supports(\"fma\") ? 0 : 1; }"
+                      INTERLOCK_HOST_AVX2)
+if(INTERLOCK_HOST_AVX2)
+  set(INTERLOCK_ARCH -march=x86-64-v3)
+else()
+  set(INTERLOCK_ARCH -march=x86-64-v2)
+endif()
+target_compile_options(interlock_solver PRIVATE -O3 ${INTERLOCK_ARCH} -fno-math-errno -fno-trapping-math -ffp-contract=off)
 
 add_executable(solver app/main.cpp)
 target_link_libraries(solver PRIVATE interlock_solver CLI11::CLI11)

@@ -86,8 +86,12 @@ void Engine::step() {
   }
   if (walls_moved || nl.stale(p, threads) || bonds_seen_ != bonds.size())
     rebuild();
-  std::fill(p.force.begin(), p.force.end(), V4{});
-  std::fill(p.torque.begin(), p.torque.end(), V4{});
+  const long n = static_cast<long>(p.size());
+#pragma omp parallel for num_threads(threads) schedule(static) if (threads > 1)
+  for (long i = 0; i < n; ++i) {
+    p.force[i] = V4{};
+    p.torque[i] = V4{};
+  }
   for (auto& w : walls) {
     w.force = V4{};
     w.kn_sum = 0;
@@ -101,7 +105,7 @@ void Engine::step() {
       rebuild(); // the broken pairs become ordinary contacts
     }
   }
-  wall_forces(p, walls, table, dt);
+  wall_forces(p, walls, table, dt, threads);
   integrate_spheres(p, gravity, dt, alpha, threads);
   if (!clumps.empty())
     integrate_clumps(p, clumps, gravity, dt, alpha, threads);

@@ -7,117 +7,9 @@
 #include <unordered_map>
 
 namespace interlock::solver {
-namespace {
-
 using contact::normal_force;
 using contact::stiffness;
 using contact::tangential_force;
-
-// One sphere-sphere contact: forces on j (+) and i (-), torques on both.
-struct PairOut {
-  V4 f, ti, tj;
-};
-
-// Forced inline: it is the hot loop body (a call per pair costs about a third of the step).
-__attribute__((always_inline)) inline bool pair_kernel(const Particles& P, int i, int jj,
-                                                       const contact::LinearParams& prm,
-                        double dt, V4& fs, V4& mr, PairOut& out) {
-  const V4& pi = P.pos[i];
-  const V4& pj = P.pos[jj];
-  const V4 d = pj - pi;
-  const double r2 = dot(d, d), rs = pi.w + pj.w;
-  if (r2 >= rs * rs) {
-    fs = V4{};
-    if (prm.rolling)
-      mr = V4{};
-    return false;
-  }
-  const double dist = std::sqrt(r2);
-  const V4 n = (1.0 / dist) * d;
-  const double ov = rs - dist;
-  const auto k = stiffness(prm, std::min(pi.w, pj.w), rs);
-  const double ai = pi.w - 0.5 * ov, aj = pj.w - 0.5 * ov;
-  const V4& wi = P.omega[i];
-  const V4& wj = P.omega[jj];
-  // Contact-point velocity of j relative to i.
-  const V4 vrel = (P.vel[jj] - (aj * cross(wj, n))) - (P.vel[i] + ai * cross(wi, n));
-  const double vn = dot(vrel, n);
-  const V4 vt = vrel - vn * n;
-  const double im = P.inv_mass_c[i] + P.inv_mass_c[jj];
-  const double meff = im > 0 ? 1.0 / im : 0.0;
-  const double fn = normal_force(prm, k, ov, vn, meff);
-  tangential_force(prm, k, n, vt, 0.5 * (dot(wi, n) + dot(wj, n)), dt, fn, fs);
-  fs.w = 1;
-  out.f = fn * n + fs;
-  const V4 nxf = cross(n, fs);
-  out.tj = (-aj) * nxf;
-  out.ti = (-ai) * nxf;
-  if (prm.rolling == 1) {
-    contact::rolling_moment(prm.mu_r, k.kn, pi.w * pj.w / rs, n, dt * (wj - wi), fn, mr);
-    add(out.tj, mr);
-    sub(out.ti, mr);
-  }
-  return true;
-}
-
-// The contacts of sphere i's row of the half list; the pair's other sphere's loads go to
-// (F, T) (the state itself, or a thread's buffers), sphere i's to (Fi, Ti).
-__attribute__((always_inline)) inline void pair_row(const Particles& P, NeighborList& nl,
-                                                    const ContactTable& t, double dt, int i,
-                                                    std::vector<V4>& F, std::vector<V4>& T,
-                                                    std::vector<V4>& Fi, std::vector<V4>& Ti) {
-  V4 fi{}, ti{};
-  const int mi = P.material[i];
-  for (int k = nl.start[i]; k < nl.start[i + 1]; ++k) {
-    const int jj = nl.j[k];
-    PairOut o;
-    if (!pair_kernel(P, i, jj, t.get(mi, P.material[jj]), dt, nl.fs[k], nl.mr[k], o))
-      continue;
-    sub(fi, o.f);
-    add(ti, o.ti);
-    add(F[jj], o.f);
-    add(T[jj], o.tj);
-  }
-  add(Fi[i], fi);
-  add(Ti[i], ti);
-}
-
-} // namespace
-
-void pair_forces(Particles& P, NeighborList& nl, const ContactTable& t, double dt, int threads,
-                 ThreadBuffers& tb_all) {
-  const int n = static_cast<int>(P.size());
-  if (threads <= 1) {
-    for (int i = 0; i < n; ++i)
-      pair_row(P, nl, t, dt, i, P.force, P.torque, P.force, P.torque);
-    return;
-  }
-  auto& fbuf = tb_all.force;
-  auto& tbuf = tb_all.torque;
-  fbuf.resize(threads);
-  tbuf.resize(threads);
-#pragma omp parallel num_threads(threads)
-  {
-    const int tid = omp_get_thread_num();
-    auto& fb = fbuf[tid];
-    auto& tb = tbuf[tid];
-    if (fb.size() != static_cast<size_t>(n)) {
-      fb.assign(n, V4{});
-      tb.assign(n, V4{});
-    }
-#pragma omp for schedule(static)
-    for (int i = 0; i < n; ++i)
-      pair_row(P, nl, t, dt, i, fb, tb, fb, tb);
-#pragma omp for schedule(static)
-    for (int i = 0; i < n; ++i)
-      for (int q = 0; q < threads; ++q) {
-        add(P.force[i], fbuf[q][i]);
-        add(P.torque[i], tbuf[q][i]);
-        fbuf[q][i] = V4{};
-        tbuf[q][i] = V4{};
-      }
-  }
-}
 
 namespace {
 // One bond: its loads on the two spheres (false when broken or already broken).
@@ -309,39 +201,57 @@ void build_wall_candidates(const Particles& p, std::vector<Wall>& walls, double 
   }
 }
 
-void wall_forces(Particles& P, std::vector<Wall>& walls, const ContactTable& t, double dt) {
+void wall_forces(Particles& P, std::vector<Wall>& walls, const ContactTable& t, double dt, int threads) {
+  // A sphere touches each wall once, so a wall's candidates can share out among threads; the
+  // wall's reaction and stiffness are summed per thread, then in thread order.
+  struct Partial {
+    V4 force;
+    double kn = 0;
+  };
+  std::vector<Partial> part(std::max(1, threads));
   for (auto& w : walls) {
-    for (size_t c = 0; c < w.cand.size(); ++c) {
-      const int i = w.cand[c];
-      const V4& x = P.pos[i];
-      V4 n;
-      double ov;
-      if (!w.touch(x, n, ov)) {
-        w.fs[c] = V4{};
-        w.mr[c] = V4{};
-        continue;
+    const long nc = static_cast<long>(w.cand.size());
+    std::fill(part.begin(), part.end(), Partial{});
+#pragma omp parallel num_threads(threads) if (threads > 1 && nc > 2048)
+    {
+      Partial& mine = part[omp_get_thread_num()];
+#pragma omp for schedule(static)
+      for (long c = 0; c < nc; ++c) {
+        const int i = w.cand[c];
+        const V4& x = P.pos[i];
+        V4 n;
+        double ov;
+        if (!w.touch(x, n, ov)) {
+          w.fs[c] = V4{};
+          w.mr[c] = V4{};
+          continue;
+        }
+        const auto& prm = t.get(w.material, P.material[i]);
+        const auto k = stiffness(prm, x.w, x.w);
+        const double a = x.w - 0.5 * ov; // contact point in the middle of the overlap
+        const V4 vrel = (P.vel[i] - a * cross(P.omega[i], n)) - w.velocity;
+        const double vn = dot(vrel, n);
+        const V4 vt = vrel - vn * n;
+        const double meff = P.inv_mass_c[i] > 0 ? 1.0 / P.inv_mass_c[i] : 0.0;
+        const double fn = normal_force(prm, k, ov, vn, meff);
+        mine.kn += k.kn;
+        V4 fs = w.fs[c];
+        tangential_force(prm, k, n, vt, 0.5 * dot(P.omega[i], n), dt, fn, fs);
+        fs.w = 1;
+        w.fs[c] = fs;
+        const V4 f = fn * n + fs;
+        add(P.force[i], f);
+        add(P.torque[i], (-a) * cross(n, fs));
+        if (prm.rolling == 1) {
+          contact::rolling_moment(prm.mu_r, k.kn, x.w, n, dt * P.omega[i], fn, w.mr[c]);
+          add(P.torque[i], w.mr[c]);
+        }
+        sub(mine.force, f);
       }
-      const auto& prm = t.get(w.material, P.material[i]);
-      const auto k = stiffness(prm, x.w, x.w);
-      const double a = x.w - 0.5 * ov; // contact point in the middle of the overlap
-      const V4 vrel = (P.vel[i] - a * cross(P.omega[i], n)) - w.velocity;
-      const double vn = dot(vrel, n);
-      const V4 vt = vrel - vn * n;
-      const double meff = P.inv_mass_c[i] > 0 ? 1.0 / P.inv_mass_c[i] : 0.0;
-      const double fn = normal_force(prm, k, ov, vn, meff);
-      w.kn_sum += k.kn;
-      V4 fs = w.fs[c];
-      tangential_force(prm, k, n, vt, 0.5 * dot(P.omega[i], n), dt, fn, fs);
-      fs.w = 1;
-      w.fs[c] = fs;
-      const V4 f = fn * n + fs;
-      add(P.force[i], f);
-      add(P.torque[i], (-a) * cross(n, fs));
-      if (prm.rolling == 1) {
-        contact::rolling_moment(prm.mu_r, k.kn, x.w, n, dt * P.omega[i], fn, w.mr[c]);
-        add(P.torque[i], w.mr[c]);
-      }
-      sub(w.force, f);
+    }
+    for (const auto& q : part) {
+      add(w.force, q.force);
+      w.kn_sum += q.kn;
     }
   }
 }

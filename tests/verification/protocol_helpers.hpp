@@ -84,6 +84,9 @@ inline void check_clumps_inside(const std::string& out, double x0, double x1, do
 }
 
 // The reduced direct shear of the protocol tests: a 100 mm box of balls at 25 kPa, 2 mm of shear.
+// At 1300 kg/m3 the plate reaches the normal stress within its stage (23-24.5 kPa in three
+// packings); at 1250 the loose specimen was still creeping towards it (22.2-22.4 kPa, 10 %
+// tolerance), so rounding-level changes tipped the check.
 inline std::string shear_scene(const std::string& name, const std::string& grid, const std::string& lib,
                         const std::string& extra = "") {
   const auto path = cli_dir() / name;
@@ -99,7 +102,7 @@ upper_height = "50 mm"
 lower_height = "50 mm"
 d50 = "20 mm"
 cu = 1.3
-dry_density = 1250
+dry_density = 1300
 porosity0 = 0.5
 deposit_time = "0.12 s"
 settle_time = "0.2 s"

@@ -25,11 +25,16 @@ struct ContactTable {
   }
 };
 
-// Adds contact forces and torques to p.force / p.torque. With threads > 1 the writes to a
-// pair's second sphere go to per-thread buffers reduced in a fixed order (same result for the
-// same thread count).
+// Adds contact forces and torques to p.force / p.torque (pair_forces.cpp). Threads own blocks
+// of rows; loads across a block's end are spilled and applied in a fixed order (same result for
+// the same thread count). The bond loop uses per-thread force buffers.
+struct PairSpill {
+  std::int32_t i;
+  V4 f, t;
+};
 struct ThreadBuffers {
   std::vector<std::vector<V4>> force, torque; // per thread, kept between steps
+  std::vector<std::vector<PairSpill>> spill;  // per thread
 };
 void pair_forces(Particles& p, NeighborList& nl, const ContactTable& t, double dt, int threads,
                  ThreadBuffers& buffers);
@@ -53,6 +58,6 @@ ContactSnapshot contact_snapshot(const Particles& p, const NeighborList& nl,
 
 void build_wall_candidates(const Particles& p, std::vector<Wall>& walls, double skin);
 // Adds the walls' contact forces to the spheres, and their reactions to Wall::force.
-void wall_forces(Particles& p, std::vector<Wall>& walls, const ContactTable& t, double dt);
+void wall_forces(Particles& p, std::vector<Wall>& walls, const ContactTable& t, double dt, int threads = 1);
 
 } // namespace interlock::solver

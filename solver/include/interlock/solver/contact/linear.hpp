@@ -5,6 +5,9 @@
 // returned values. PHYSICS.md "Linear contact".
 #include "interlock/solver/vec.hpp"
 
+#include <algorithm>
+#include <cmath>
+
 namespace interlock::solver::contact {
 
 struct LinearParams {
@@ -36,38 +39,49 @@ inline Stiffness stiffness(const LinearParams& p, double rmin, double lsum) {
 // LAMMPS gran/hooke/history; so the closed-form restitution e = exp(-pi beta / sqrt(1 -
 // beta^2)) holds (near separation the sum can be slightly attractive). vn: relative normal
 // velocity, negative approaching.
+inline double normal_force(double kn, double gamma_n, double overlap, double vn, double meff) {
+  return kn * overlap - gamma_n * meff * vn;
+}
 inline double normal_force(const LinearParams& p, const Stiffness& k, double overlap, double vn,
                            double meff) {
-  return k.kn * overlap - p.gamma_n * meff * vn;
+  return normal_force(k.kn, p.gamma_n, overlap, vn, meff);
 }
 
-// Tangential force update. `fs` (force on body B, in the contact plane of the previous step) is
-// carried into the plane of normal n (projected, magnitude kept) and turned with the bodies'
-// mean spin about n over the step; then fs -= ks vt dt, capped at mu fn (Coulomb slip).
-// Returns true when sliding.
-inline bool tangential_force(const LinearParams& p, const Stiffness& k, const V4& n, const V4& vt,
+// Tangential force update. `f` (force on body B, in the contact plane of the previous step) is
+// carried into the plane of normal n (projected, magnitude kept) and turned by the angle
+// spin_dt (the bodies' mean spin about n times the step); then f -= ks_dt vt (ks_dt = ks dt),
+// capped at lim = mu fn (Coulomb slip). Components and no branches, so that a batch of contacts
+// vectorises over it (interactions: the pair loop); two square roots per contact.
+inline void tangential_update(double nx, double ny, double nz, double vtx, double vty, double vtz,
+                              double spin_dt, double ks_dt, double lim, double& fx, double& fy,
+                              double& fz) {
+  const double m0sq = fx * fx + fy * fy + fz * fz;
+  const double a = fx * nx + fy * ny + fz * nz;
+  double tx = fx - a * nx, ty = fy - a * ny, tz = fz - a * nz;
+  // Rotation about n by the small angle spin_dt: t += spin_dt n x t.
+  const double rx = ny * tz - nz * ty, ry = nz * tx - nx * tz, rz = nx * ty - ny * tx;
+  tx += spin_dt * rx;
+  ty += spin_dt * ry;
+  tz += spin_dt * rz;
+  const double m1sq = tx * tx + ty * ty + tz * tz;
+  // Magnitude kept: scale sqrt(m0^2 / m1^2) (t = 0 when m1 = 0, whatever the scale).
+  const double keep = std::sqrt(m0sq / (m1sq + (m1sq == 0 ? 1.0 : 0.0)));
+  fx = keep * tx - ks_dt * vtx;
+  fy = keep * ty - ks_dt * vty;
+  fz = keep * tz - ks_dt * vtz;
+  const double msq = fx * fx + fy * fy + fz * fz;
+  // Coulomb: scale by lim / |f| when above lim (lim = 0: no shear force).
+  const double cap = std::min(1.0, lim / std::sqrt(msq + (msq == 0 ? 1.0 : 0.0)));
+  fx *= cap;
+  fy *= cap;
+  fz *= cap;
+}
+
+// The same update on padded vectors, spin_n the mean spin about n, fn the normal force.
+inline void tangential_force(const LinearParams& p, const Stiffness& k, const V4& n, const V4& vt,
                              double spin_n, double dt, double fn, V4& fs) {
-  const double m0 = norm(fs);
-  if (m0 > 0) {
-    const double a = dot(fs, n);
-    V4 t = fs - a * n;
-    // Rotation about n by angle spin_n dt (small): t += (spin_n dt) n x t.
-    const V4 r = cross(n, t);
-    t = t + (spin_n * dt) * r;
-    const double m1 = norm(t);
-    fs = m1 > 0 ? (m0 / m1) * t : V4{};
-  }
-  fs.x -= k.ks * vt.x * dt;
-  fs.y -= k.ks * vt.y * dt;
-  fs.z -= k.ks * vt.z * dt;
-  const double lim = p.mu * (fn > 0 ? fn : 0);
-  const double m = norm(fs);
-  if (m > lim) {
-    const double s = m > 0 ? lim / m : 0;
-    fs = s * fs;
-    return true;
-  }
-  return false;
+  tangential_update(n.x, n.y, n.z, vt.x, vt.y, vt.z, spin_n * dt, k.ks * dt, p.mu * (fn > 0 ? fn : 0),
+                    fs.x, fs.y, fs.z);
 }
 
 } // namespace interlock::solver::contact
