@@ -1,6 +1,6 @@
 // Benchmark (not a test): the solver on what our users run. (1) 10,000 ten-sphere clumps
 // settled under gravity in a box (the clump library written here, the scene through the same
-// path as `solver`): placed in the bottom 0.1 m, settled for 0.3 s (untimed), then timed at rest
+// path as `solver`): an 0.8 m x 0.8 m box, placed in its bottom 0.2 m, settled for 0.5 s (untimed), then timed at rest
 // in contact; (2) a 1 m x 1 m one-layer 65 mm biaxial grid from gridgen dropped on a
 // floor (bond loop). Prints sphere-steps/s, body- or bond-steps/s and memory per sphere.
 #include "interlock/core/clumps.hpp"
@@ -45,14 +45,14 @@ int main(int argc, char** argv) {
   const std::string scene = "[run]\nduration = \"1 s\"\nlocal_damping = 0.7\n[material.agg]\ndensity = 2650\n"
                             "[contact.default]\nemod = \"50 MPa\"\nmu = 0.5\n"
                             "[clumps.bed]\nfile = \"" + (dir / "ten.h5").string() + "\"\ncount = 10000\n"
-                            "region_lo = [0, 0, 0]\nregion_hi = [0.4, 0.4, 0.1]\nseed = 2\n"
+                            "region_lo = [0, 0, 0]\nregion_hi = [0.8, 0.8, 0.2]\nseed = 2\n"
                             "[wall.floor]\nmaterial = \"agg\"\n[wall.x0]\nnormal = [1, 0, 0]\nmaterial = \"agg\"\n"
-                            "[wall.x1]\npoint = [0.4, 0, 0]\nnormal = [-1, 0, 0]\nmaterial = \"agg\"\n"
+                            "[wall.x1]\npoint = [0.8, 0, 0]\nnormal = [-1, 0, 0]\nmaterial = \"agg\"\n"
                             "[wall.y0]\nnormal = [0, 1, 0]\nmaterial = \"agg\"\n"
-                            "[wall.y1]\npoint = [0, 0.4, 0]\nnormal = [0, -1, 0]\nmaterial = \"agg\"\n";
+                            "[wall.y1]\npoint = [0, 0.8, 0]\nnormal = [0, -1, 0]\nmaterial = \"agg\"\n";
   Setup st = build_setup(parse_scene(scene, "bench clumps"));
   st.engine.threads = threads;
-  const long settle = static_cast<long>(0.3 / st.engine.dt);
+  const long settle = static_cast<long>(0.5 / st.engine.dt);
   const double settle_sec = run_steps(st.engine, settle); // fall into contact and come to rest
   const auto walls_touching = [&] {
     size_t c = 0;
@@ -61,7 +61,7 @@ int main(int argc, char** argv) {
         c += h.w != 0;
     return c;
   };
-  std::printf("bench_solver_bodies: clumps settled for 0.3 s (%ld steps, %.0f s): unbalanced force ratio %.3g, "
+  std::printf("bench_solver_bodies: clumps settled for 0.5 s (%ld steps, %.0f s): unbalanced force ratio %.3g, "
               "%.2f sphere-sphere contacts per clump, %zu wall contacts\n",
               settle, settle_sec, st.engine.unbalanced_force_ratio(),
               static_cast<double>(st.engine.sphere_contacts()) * 2 / st.engine.clumps.size(), walls_touching());
