@@ -201,53 +201,67 @@ void build_wall_candidates(const Particles& p, std::vector<Wall>& walls, double 
   }
 }
 
+namespace {
+// A wall's reaction and contact stiffness, summed over the candidates a thread takes.
+struct WallPartial {
+  V4 force;
+  double kn = 0;
+};
+
+void wall_contact(Particles& P, Wall& w, long c, const ContactTable& t, double dt, WallPartial& sum) {
+  const int i = w.cand[c];
+  const V4& x = P.pos[i];
+  V4 n;
+  double ov;
+  if (!w.touch(x, n, ov)) {
+    w.fs[c] = V4{};
+    w.mr[c] = V4{};
+    return;
+  }
+  const auto& prm = t.get(w.material, P.material[i]);
+  const auto k = stiffness(prm, x.w, x.w);
+  const double a = x.w - 0.5 * ov; // contact point in the middle of the overlap
+  const V4 vrel = (P.vel[i] - a * cross(P.omega[i], n)) - w.velocity;
+  const double vn = dot(vrel, n);
+  const V4 vt = vrel - vn * n;
+  const double meff = P.inv_mass_c[i] > 0 ? 1.0 / P.inv_mass_c[i] : 0.0;
+  const double fn = normal_force(prm, k, ov, vn, meff);
+  sum.kn += k.kn;
+  V4 fs = w.fs[c];
+  tangential_force(prm, k, n, vt, 0.5 * dot(P.omega[i], n), dt, fn, fs);
+  fs.w = 1;
+  w.fs[c] = fs;
+  const V4 f = fn * n + fs;
+  add(P.force[i], f);
+  add(P.torque[i], (-a) * cross(n, fs));
+  if (prm.rolling == 1) {
+    contact::rolling_moment(prm.mu_r, k.kn, x.w, n, dt * P.omega[i], fn, w.mr[c]);
+    add(P.torque[i], w.mr[c]);
+  }
+  sub(sum.force, f);
+}
+} // namespace
+
 void wall_forces(Particles& P, std::vector<Wall>& walls, const ContactTable& t, double dt, int threads) {
   // A sphere touches each wall once, so a wall's candidates can share out among threads; the
   // wall's reaction and stiffness are summed per thread, then in thread order.
-  struct Partial {
-    V4 force;
-    double kn = 0;
-  };
-  std::vector<Partial> part(std::max(1, threads));
   for (auto& w : walls) {
     const long nc = static_cast<long>(w.cand.size());
-    std::fill(part.begin(), part.end(), Partial{});
-#pragma omp parallel num_threads(threads) if (threads > 1 && nc > 2048)
+    if (threads <= 1 || nc <= 2048) {
+      WallPartial sum;
+      for (long c = 0; c < nc; ++c)
+        wall_contact(P, w, c, t, dt, sum);
+      add(w.force, sum.force);
+      w.kn_sum += sum.kn;
+      continue;
+    }
+    std::vector<WallPartial> part(threads);
+#pragma omp parallel num_threads(threads)
     {
-      Partial& mine = part[omp_get_thread_num()];
+      WallPartial& mine = part[omp_get_thread_num()];
 #pragma omp for schedule(static)
-      for (long c = 0; c < nc; ++c) {
-        const int i = w.cand[c];
-        const V4& x = P.pos[i];
-        V4 n;
-        double ov;
-        if (!w.touch(x, n, ov)) {
-          w.fs[c] = V4{};
-          w.mr[c] = V4{};
-          continue;
-        }
-        const auto& prm = t.get(w.material, P.material[i]);
-        const auto k = stiffness(prm, x.w, x.w);
-        const double a = x.w - 0.5 * ov; // contact point in the middle of the overlap
-        const V4 vrel = (P.vel[i] - a * cross(P.omega[i], n)) - w.velocity;
-        const double vn = dot(vrel, n);
-        const V4 vt = vrel - vn * n;
-        const double meff = P.inv_mass_c[i] > 0 ? 1.0 / P.inv_mass_c[i] : 0.0;
-        const double fn = normal_force(prm, k, ov, vn, meff);
-        mine.kn += k.kn;
-        V4 fs = w.fs[c];
-        tangential_force(prm, k, n, vt, 0.5 * dot(P.omega[i], n), dt, fn, fs);
-        fs.w = 1;
-        w.fs[c] = fs;
-        const V4 f = fn * n + fs;
-        add(P.force[i], f);
-        add(P.torque[i], (-a) * cross(n, fs));
-        if (prm.rolling == 1) {
-          contact::rolling_moment(prm.mu_r, k.kn, x.w, n, dt * P.omega[i], fn, w.mr[c]);
-          add(P.torque[i], w.mr[c]);
-        }
-        sub(mine.force, f);
-      }
+      for (long c = 0; c < nc; ++c)
+        wall_contact(P, w, c, t, dt, mine);
     }
     for (const auto& q : part) {
       add(w.force, q.force);

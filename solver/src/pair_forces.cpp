@@ -172,6 +172,13 @@ void pair_forces(Particles& P, NeighborList& nl, const ContactTable& t, double d
   if (n == 0)
     return;
   threads = std::max(1, std::min(threads, n));
+  tb.spill.resize(threads);
+  if (threads == 1) { // small scenes take many cheap steps: no team, no allocation
+    static thread_local PairBatch batch;
+    tb.spill[0].clear();
+    rows(P, nl, t, dt, 0, n, batch, tb.spill[0]);
+    return;
+  }
   // Blocks of rows with about equal numbers of entries.
   std::vector<int> cut(threads + 1, n);
   cut[0] = 0;
@@ -182,7 +189,6 @@ void pair_forces(Particles& P, NeighborList& nl, const ContactTable& t, double d
       ++i;
     cut[q] = i;
   }
-  tb.spill.resize(threads);
 #pragma omp parallel num_threads(threads)
   {
     static thread_local PairBatch batch;
