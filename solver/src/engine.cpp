@@ -27,7 +27,7 @@ void Engine::rebuild() {
     if (x > y)
       std::swap(x, y);
     return bonded_.count((static_cast<std::uint64_t>(x) << 32) | y) != 0;
-  });
+  }, threads);
   build_wall_candidates(p, walls, nl.skin);
 }
 

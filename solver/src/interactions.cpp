@@ -243,31 +243,40 @@ void wall_contact(Particles& P, Wall& w, long c, const ContactTable& t, double d
 } // namespace
 
 void wall_forces(Particles& P, std::vector<Wall>& walls, const ContactTable& t, double dt, int threads) {
-  // A sphere touches each wall once, so a wall's candidates can share out among threads; the
-  // wall's reaction and stiffness are summed per thread, then in thread order.
-  for (auto& w : walls) {
-    const long nc = static_cast<long>(w.cand.size());
-    if (threads <= 1 || nc <= 2048) {
+  // A sphere touches each wall once, so a wall's candidates can share out among threads (one
+  // wall at a time: a sphere in a corner touches two); the wall's reaction and stiffness are
+  // summed per thread, then in thread order.
+  long total = 0;
+  for (const auto& w : walls)
+    total += static_cast<long>(w.cand.size());
+  if (threads <= 1 || total <= 1024) {
+    for (auto& w : walls) {
       WallPartial sum;
-      for (long c = 0; c < nc; ++c)
+      for (long c = 0, nc = static_cast<long>(w.cand.size()); c < nc; ++c)
         wall_contact(P, w, c, t, dt, sum);
       add(w.force, sum.force);
       w.kn_sum += sum.kn;
-      continue;
     }
-    std::vector<WallPartial> part(threads);
+    return;
+  }
+  const size_t nw = walls.size();
+  std::vector<WallPartial> part(nw * static_cast<size_t>(threads));
 #pragma omp parallel num_threads(threads)
-    {
-      WallPartial& mine = part[omp_get_thread_num()];
+  {
+    const int q = omp_get_thread_num();
+    for (size_t wi = 0; wi < nw; ++wi) {
+      Wall& w = walls[wi];
+      WallPartial& mine = part[wi * threads + q];
 #pragma omp for schedule(static)
-      for (long c = 0; c < nc; ++c)
+      for (long c = 0; c < static_cast<long>(w.cand.size()); ++c)
         wall_contact(P, w, c, t, dt, mine);
     }
-    for (const auto& q : part) {
-      add(w.force, q.force);
-      w.kn_sum += q.kn;
-    }
   }
+  for (size_t wi = 0; wi < nw; ++wi)
+    for (int q = 0; q < threads; ++q) {
+      add(walls[wi].force, part[wi * threads + q].force);
+      walls[wi].kn_sum += part[wi * threads + q].kn;
+    }
 }
 
 } // namespace interlock::solver

@@ -4,6 +4,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <omp.h>
 
 namespace interlock::solver {
 namespace {
@@ -71,7 +72,7 @@ bool NeighborList::stale(const Particles& p, int threads) const {
   return moved != 0;
 }
 
-void NeighborList::build(const Particles& p, const std::function<bool(int, int)>& excluded) {
+void NeighborList::build(const Particles& p, const std::function<bool(int, int)>& excluded, int threads) {
   const size_t n = p.size();
   // Histories of pairs in contact, by stable ids (spheres may have been re-sorted).
   size_t live = 0;
@@ -127,41 +128,65 @@ void NeighborList::build(const Particles& p, const std::function<bool(int, int)>
     for (size_t i = 0; i < n; ++i)
       members[fill[cof[i]]++] = static_cast<std::int32_t>(i);
   }
+  // Rows in blocks, one per thread, each into its own arrays, then laid end to end in block
+  // order: the same list whatever the thread count.
+  const int nt = std::max(1, std::min(threads, static_cast<int>(n / 256) + 1));
+  struct Block {
+    std::vector<std::int32_t> j, count;
+    std::vector<V4> fs, mr;
+  };
+  std::vector<Block> blocks(nt);
+#pragma omp parallel num_threads(nt)
+  {
+    const int t = omp_get_thread_num();
+    const size_t lo = n * t / nt, hi = n * (t + 1) / nt;
+    Block& b = blocks[t];
+    std::vector<std::int32_t> row;
+    for (size_t i = lo; i < hi; ++i) {
+      const auto& q = p.pos[i];
+      const long c = cof[i];
+      const long cx = c % dim[0], cy = (c / dim[0]) % dim[1], cz = c / (dim[0] * dim[1]);
+      row.clear();
+      for (long dz = -1; dz <= 1; ++dz)
+        for (long dy = -1; dy <= 1; ++dy)
+          for (long dx = -1; dx <= 1; ++dx) {
+            const long x = cx + dx, y = cy + dy, z = cz + dz;
+            if (x < 0 || y < 0 || z < 0 || x >= dim[0] || y >= dim[1] || z >= dim[2])
+              continue;
+            const long cc = (z * dim[1] + y) * dim[0] + x;
+            for (std::int32_t m = cstart[cc]; m < cstart[cc + 1]; ++m) {
+              const std::int32_t o = members[m];
+              if (o <= static_cast<std::int32_t>(i))
+                continue;
+              const V4 d = p.pos[o] - q;
+              const double cut = q.w + p.pos[o].w + skin;
+              if (dot(d, d) < cut * cut && !excluded(static_cast<int>(i), o))
+                row.push_back(o);
+            }
+          }
+      std::sort(row.begin(), row.end());
+      for (std::int32_t o : row) {
+        b.j.push_back(o);
+        const long h = old.find(pair_key(p.id[i], p.id[o]));
+        b.fs.push_back(h >= 0 ? old.val(h) : V4{});
+        b.mr.push_back(h >= 0 ? old.mval(h) : V4{});
+      }
+      b.count.push_back(static_cast<std::int32_t>(row.size()));
+    }
+  }
   start.assign(n + 1, 0);
   j.clear();
   fs.clear();
   mr.clear();
-  std::vector<std::int32_t> row;
-  for (size_t i = 0; i < n; ++i) {
-    const auto& q = p.pos[i];
-    const long c = cof[i];
-    const long cx = c % dim[0], cy = (c / dim[0]) % dim[1], cz = c / (dim[0] * dim[1]);
-    row.clear();
-    for (long dz = -1; dz <= 1; ++dz)
-      for (long dy = -1; dy <= 1; ++dy)
-        for (long dx = -1; dx <= 1; ++dx) {
-          const long x = cx + dx, y = cy + dy, z = cz + dz;
-          if (x < 0 || y < 0 || z < 0 || x >= dim[0] || y >= dim[1] || z >= dim[2])
-            continue;
-          const long cc = (z * dim[1] + y) * dim[0] + x;
-          for (std::int32_t m = cstart[cc]; m < cstart[cc + 1]; ++m) {
-            const std::int32_t o = members[m];
-            if (o <= static_cast<std::int32_t>(i))
-              continue;
-            const V4 d = p.pos[o] - q;
-            const double cut = q.w + p.pos[o].w + skin;
-            if (dot(d, d) < cut * cut && !excluded(static_cast<int>(i), o))
-              row.push_back(o);
-          }
-        }
-    std::sort(row.begin(), row.end());
-    for (std::int32_t o : row) {
-      j.push_back(o);
-      const long h = old.find(pair_key(p.id[i], p.id[o]));
-      fs.push_back(h >= 0 ? old.val(h) : V4{});
-      mr.push_back(h >= 0 ? old.mval(h) : V4{});
+  size_t i = 0;
+  for (const auto& b : blocks) {
+    for (std::int32_t c : b.count) {
+      start[i + 1] = start[i] + c;
+      ++i;
     }
-    start[i + 1] = static_cast<std::int32_t>(j.size());
+    j.insert(j.end(), b.j.begin(), b.j.end());
+    fs.insert(fs.end(), b.fs.begin(), b.fs.end());
+    mr.insert(mr.end(), b.mr.begin(), b.mr.end());
   }
   pos0_ = p.pos;
   old_id_ = p.id;

@@ -10,6 +10,9 @@
 
 #include <algorithm>
 #include <omp.h>
+#if defined(__AVX2__)
+#include <immintrin.h>
+#endif
 
 namespace interlock::solver {
 namespace {
@@ -67,8 +70,51 @@ void batch_law(PairBatch& b, double dt) {
   }
 }
 
+#if defined(__AVX2__)
+// Four rows of four into four columns (or back: the transpose), stored at x, y, z and w.
+inline void columns(__m256d r0, __m256d r1, __m256d r2, __m256d r3, double* x, double* y, double* z,
+                    double* w) {
+  const __m256d t0 = _mm256_unpacklo_pd(r0, r1), t1 = _mm256_unpackhi_pd(r0, r1);
+  const __m256d t2 = _mm256_unpacklo_pd(r2, r3), t3 = _mm256_unpackhi_pd(r2, r3);
+  _mm256_storeu_pd(x, _mm256_permute2f128_pd(t0, t2, 0x20));
+  _mm256_storeu_pd(y, _mm256_permute2f128_pd(t1, t3, 0x20));
+  _mm256_storeu_pd(z, _mm256_permute2f128_pd(t0, t2, 0x31));
+  _mm256_storeu_pd(w, _mm256_permute2f128_pd(t1, t3, 0x31));
+}
+inline __m256d load(const V4& v) { return _mm256_load_pd(&v.x); }
+#endif
+
+// The batch's pairs' states into its arrays: the kinematics four pairs at a time where the
+// machine has AVX2 (the padded vectors turned into columns; the same subtractions as the
+// one-pair code, so the same numbers), then the material's parameters.
 void gather(const Particles& P, const NeighborList& nl, const ContactTable& t, PairBatch& b) {
-  for (int q = 0; q < b.n; ++q) {
+  int q0 = 0;
+#if defined(__AVX2__)
+  alignas(32) double spare[4];
+  for (; q0 + 4 <= b.n; q0 += 4) {
+    __m256d d[4], dv[4], wi[4], wj[4], h[4];
+    for (int u = 0; u < 4; ++u) {
+      const int i = b.i[q0 + u], k = b.k[q0 + u], j = nl.j[k];
+      const __m256d pj = load(P.pos[j]);
+      d[u] = _mm256_blend_pd(_mm256_sub_pd(pj, load(P.pos[i])), pj, 0x8); // dx dy dz rj
+      dv[u] = _mm256_sub_pd(load(P.vel[j]), load(P.vel[i]));
+      wi[u] = load(P.omega[i]);
+      wj[u] = load(P.omega[j]);
+      // What the scatter will add to, on its way while the law runs.
+      __builtin_prefetch(&P.force[j], 1);
+      __builtin_prefetch(&P.torque[j], 1);
+      h[u] = load(nl.fs[k]);
+    }
+    columns(d[0], d[1], d[2], d[3], b.dx + q0, b.dy + q0, b.dz + q0, b.rj + q0);
+    columns(dv[0], dv[1], dv[2], dv[3], b.dvx + q0, b.dvy + q0, b.dvz + q0, spare);
+    columns(wi[0], wi[1], wi[2], wi[3], b.wix + q0, b.wiy + q0, b.wiz + q0, spare);
+    columns(wj[0], wj[1], wj[2], wj[3], b.wjx + q0, b.wjy + q0, b.wjz + q0, spare);
+    columns(h[0], h[1], h[2], h[3], b.fsx + q0, b.fsy + q0, b.fsz + q0, spare);
+    for (int u = 0; u < 4; ++u)
+      b.ri[q0 + u] = P.pos[b.i[q0 + u]].w;
+  }
+#endif
+  for (int q = q0; q < b.n; ++q) {
     const int i = b.i[q], k = b.k[q], j = nl.j[k];
     const V4 &pi = P.pos[i], &pj = P.pos[j];
     b.dx[q] = pj.x - pi.x, b.dy[q] = pj.y - pi.y, b.dz[q] = pj.z - pi.z;
@@ -78,20 +124,62 @@ void gather(const Particles& P, const NeighborList& nl, const ContactTable& t, P
     const V4 &wi = P.omega[i], &wj = P.omega[j];
     b.wix[q] = wi.x, b.wiy[q] = wi.y, b.wiz[q] = wi.z;
     b.wjx[q] = wj.x, b.wjy[q] = wj.y, b.wjz[q] = wj.z;
-    b.im[q] = P.inv_mass_c[i] + P.inv_mass_c[j];
-    b.prm[q] = &t.get(P.material[i], P.material[j]);
-    const auto& prm = *b.prm[q];
-    const auto s = contact::stiffness(prm, std::min(pi.w, pj.w), pi.w + pj.w);
-    b.kn[q] = s.kn, b.ks[q] = s.ks, b.gn[q] = prm.gamma_n, b.mu[q] = prm.mu;
     const V4& h = nl.fs[k];
     b.fsx[q] = h.x, b.fsy[q] = h.y, b.fsz[q] = h.z;
   }
+  const bool one = t.n == 1; // one material: one parameter set
+  for (int q = 0; q < b.n; ++q) {
+    const int i = b.i[q], j = nl.j[b.k[q]];
+    b.im[q] = P.inv_mass_c[i] + P.inv_mass_c[j];
+    b.prm[q] = one ? &t.p[0] : &t.get(P.material[i], P.material[j]);
+    const auto& prm = *b.prm[q];
+    const auto s = contact::stiffness(prm, std::min(b.ri[q], b.rj[q]), b.ri[q] + b.rj[q]);
+    b.kn[q] = s.kn, b.ks[q] = s.ks, b.gn[q] = prm.gamma_n, b.mu[q] = prm.mu;
+  }
 }
 
-// Loads of the batch into (F, T) for spheres below `own_end` (the thread's block), else spills.
-void scatter(const Particles& P, NeighborList& nl, PairBatch& b, double dt, int own_end,
-             std::vector<V4>& F, std::vector<V4>& T, std::vector<PairSpill>& spill) {
-  for (int q = 0; q < b.n; ++q) {
+// A pair's loads into the state (i's always; j's if below `own_end`, the thread's block, else
+// spilled).
+inline void put(Particles& P, int i, int j, const V4& f, const V4& ti, const V4& tj, int own_end,
+                std::vector<PairSpill>& spill) {
+  sub(P.force[i], f);
+  add(P.torque[i], ti);
+  if (j < own_end) {
+    add(P.force[j], f);
+    add(P.torque[j], tj);
+  } else {
+    spill.push_back({j, f, tj});
+  }
+}
+
+// Loads of the batch into the state and the histories into the list: four pairs at a time
+// where the machine has AVX2 and none of the four rolls (columns turned back into padded
+// vectors), one at a time otherwise.
+void scatter(Particles& P, NeighborList& nl, PairBatch& b, double dt, int own_end,
+             std::vector<PairSpill>& spill) {
+  int q0 = 0;
+#if defined(__AVX2__)
+  const __m256d zero = _mm256_setzero_pd(), one = _mm256_set1_pd(1.0);
+  for (; q0 + 4 <= b.n; q0 += 4) {
+    if (b.prm[q0]->rolling | b.prm[q0 + 1]->rolling | b.prm[q0 + 2]->rolling | b.prm[q0 + 3]->rolling)
+      break;
+    alignas(32) V4 f[4], ti[4], tj[4], h[4];
+    columns(_mm256_loadu_pd(b.fx + q0), _mm256_loadu_pd(b.fy + q0), _mm256_loadu_pd(b.fz + q0), zero,
+            &f[0].x, &f[1].x, &f[2].x, &f[3].x);
+    columns(_mm256_loadu_pd(b.tix + q0), _mm256_loadu_pd(b.tiy + q0), _mm256_loadu_pd(b.tiz + q0), zero,
+            &ti[0].x, &ti[1].x, &ti[2].x, &ti[3].x);
+    columns(_mm256_loadu_pd(b.tjx + q0), _mm256_loadu_pd(b.tjy + q0), _mm256_loadu_pd(b.tjz + q0), zero,
+            &tj[0].x, &tj[1].x, &tj[2].x, &tj[3].x);
+    columns(_mm256_loadu_pd(b.fsx + q0), _mm256_loadu_pd(b.fsy + q0), _mm256_loadu_pd(b.fsz + q0), one,
+            &h[0].x, &h[1].x, &h[2].x, &h[3].x);
+    for (int u = 0; u < 4; ++u) {
+      const int k = b.k[q0 + u];
+      nl.fs[k] = h[u];
+      put(P, b.i[q0 + u], nl.j[k], f[u], ti[u], tj[u], own_end, spill);
+    }
+  }
+#endif
+  for (int q = q0; q < b.n; ++q) {
     const int i = b.i[q], k = b.k[q], j = nl.j[k];
     nl.fs[k] = V4{b.fsx[q], b.fsy[q], b.fsz[q], 1};
     const V4 f{b.fx[q], b.fy[q], b.fz[q], 0};
@@ -105,14 +193,7 @@ void scatter(const Particles& P, NeighborList& nl, PairBatch& b, double dt, int 
       add(tj, nl.mr[k]);
       sub(ti, nl.mr[k]);
     }
-    sub(F[i], f);
-    add(T[i], ti);
-    if (j < own_end) {
-      add(F[j], f);
-      add(T[j], tj);
-    } else {
-      spill.push_back({j, f, tj});
-    }
+    put(P, i, j, f, ti, tj, own_end, spill);
   }
   b.n = 0;
 }
@@ -126,7 +207,7 @@ void rows(Particles& P, NeighborList& nl, const ContactTable& t, double dt, int 
     b.n = c;
     gather(P, nl, t, b);
     batch_law(b, dt);
-    scatter(P, nl, b, dt, hi, P.force, P.torque, spill);
+    scatter(P, nl, b, dt, hi, spill);
     c = 0;
   };
   std::int32_t apart[kBatch];
@@ -143,7 +224,6 @@ void rows(Particles& P, NeighborList& nl, const ContactTable& t, double dt, int 
         // What the gather will read, on its way while the batch fills.
         __builtin_prefetch(&P.vel[j]);
         __builtin_prefetch(&P.omega[j]);
-        // What the gather and the scatter will read, on its way while the batch fills.
         const double dx = pj.x - pi.x, dy = pj.y - pi.y, dz = pj.z - pi.z, rs = pi.w + pj.w;
         const bool touch = dx * dx + dy * dy + dz * dz < rs * rs;
         b.i[c] = i;
@@ -164,6 +244,12 @@ void rows(Particles& P, NeighborList& nl, const ContactTable& t, double dt, int 
     flush();
 }
 
+// Each thread's batch scratch (25 KB), kept between steps.
+PairBatch& thread_batch() {
+  static thread_local PairBatch batch;
+  return batch;
+}
+
 } // namespace
 
 void pair_forces(Particles& P, NeighborList& nl, const ContactTable& t, double dt, int threads,
@@ -174,9 +260,8 @@ void pair_forces(Particles& P, NeighborList& nl, const ContactTable& t, double d
   threads = std::max(1, std::min(threads, n));
   tb.spill.resize(threads);
   if (threads == 1) { // small scenes take many cheap steps: no team, no allocation
-    static thread_local PairBatch batch;
     tb.spill[0].clear();
-    rows(P, nl, t, dt, 0, n, batch, tb.spill[0]);
+    rows(P, nl, t, dt, 0, n, thread_batch(), tb.spill[0]);
     return;
   }
   // Blocks of rows with about equal numbers of entries.
@@ -191,11 +276,10 @@ void pair_forces(Particles& P, NeighborList& nl, const ContactTable& t, double d
   }
 #pragma omp parallel num_threads(threads)
   {
-    static thread_local PairBatch batch;
     const int q = omp_get_thread_num();
     auto& mine = tb.spill[q];
     mine.clear();
-    rows(P, nl, t, dt, cut[q], cut[q + 1], batch, mine);
+    rows(P, nl, t, dt, cut[q], cut[q + 1], thread_batch(), mine);
 #pragma omp barrier
     // Block q takes the spills of the blocks before it, in block order.
     for (int o = 0; o < q; ++o)

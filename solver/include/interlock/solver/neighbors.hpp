@@ -20,8 +20,9 @@ public:
 
   // Rebuild when any sphere moved more than half the skin since the last build.
   bool stale(const Particles& p, int threads = 1) const;
-  // `excluded(i, j)`: pairs never in contact here (same clump, bonded).
-  void build(const Particles& p, const std::function<bool(int, int)>& excluded);
+  // `excluded(i, j)`: pairs never in contact here (same clump, bonded); called from `threads`
+  // threads at once, so it must only read. The list is the same for any thread count.
+  void build(const Particles& p, const std::function<bool(int, int)>& excluded, int threads = 1);
   size_t entries() const { return j.size(); }
 
   // Positions and ids at the last build (entries refer to those indices); kept for checkpoints.
