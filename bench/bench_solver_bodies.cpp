@@ -29,6 +29,7 @@ double run_steps(Engine& e, long steps) {
 
 int main(int argc, char** argv) {
   const int threads = argc > 1 ? std::atoi(argv[1]) : 1;
+  std::setvbuf(stdout, nullptr, _IOLBF, 0); // each figure as soon as it is measured
   const fs::path dir = fs::temp_directory_path() / "interlock_bench_bodies";
   fs::create_directories(dir);
   // (1) Clumps: a compact 10-sphere template (2 mm spheres on a bent chain).
@@ -53,6 +54,8 @@ int main(int argc, char** argv) {
   Setup st = build_setup(parse_scene(scene, "bench clumps"));
   st.engine.threads = threads;
   const long settle = static_cast<long>(0.5 / st.engine.dt);
+  std::printf("bench_solver_bodies: settling %zu clumps (%zu spheres) for 0.5 s: %ld steps of %.3g s\n",
+              st.engine.clumps.size(), st.engine.p.size(), settle, st.engine.dt);
   const double settle_sec = run_steps(st.engine, settle); // fall into contact and come to rest
   const auto walls_touching = [&] {
     size_t c = 0;
