@@ -136,7 +136,7 @@ void NeighborList::build(const Particles& p, const std::function<bool(int, int)>
     std::vector<V4> fs, mr;
   };
   std::vector<Block> blocks(nt);
-#pragma omp parallel num_threads(nt)
+#pragma omp parallel num_threads(nt) if (nt > 1)
   {
     const int t = omp_get_thread_num();
     const size_t lo = n * t / nt, hi = n * (t + 1) / nt;
@@ -174,19 +174,24 @@ void NeighborList::build(const Particles& p, const std::function<bool(int, int)>
       b.count.push_back(static_cast<std::int32_t>(row.size()));
     }
   }
+  // The first block becomes the list (with one thread: the whole list, not copied); the
+  // others follow it.
+  j.swap(blocks[0].j);
+  fs.swap(blocks[0].fs);
+  mr.swap(blocks[0].mr);
   start.assign(n + 1, 0);
-  j.clear();
-  fs.clear();
-  mr.clear();
   size_t i = 0;
-  for (const auto& b : blocks) {
+  for (int t = 0; t < nt; ++t) {
+    const Block& b = blocks[t];
     for (std::int32_t c : b.count) {
       start[i + 1] = start[i] + c;
       ++i;
     }
-    j.insert(j.end(), b.j.begin(), b.j.end());
-    fs.insert(fs.end(), b.fs.begin(), b.fs.end());
-    mr.insert(mr.end(), b.mr.begin(), b.mr.end());
+    if (t > 0) {
+      j.insert(j.end(), b.j.begin(), b.j.end());
+      fs.insert(fs.end(), b.fs.begin(), b.fs.end());
+      mr.insert(mr.end(), b.mr.begin(), b.mr.end());
+    }
   }
   pos0_ = p.pos;
   old_id_ = p.id;
