@@ -62,19 +62,41 @@ double Engine::critical_dt(double safety) const {
         ++nc[i];
         ++nc[nl.j[k]];
       }
+  auto own = [&](int i) { return contact::stiffness(table.get(p.material[i], p.material[i]), p.pos[i].w, 2 * p.pos[i].w); };
   double dt_min = 1e300;
   for (size_t i = 0; i < p.size(); ++i) {
     if (p.vel[i].w == 0 && p.body[i] < 0)
       continue;
-    const auto& prm = table.get(p.material[i], p.material[i]);
-    const auto k = contact::stiffness(prm, p.pos[i].w, 2 * p.pos[i].w);
+    const auto k = own(static_cast<int>(i));
     const double n = std::max(nc[i], 1);
-    const double ktr = kt[i] + n * (k.kn + k.ks);
-    const double krt = kr[i] + n * k.ks * p.pos[i].w * p.pos[i].w;
     const double m = 1.0 / p.inv_mass_c[i];
+    dt_min = std::min(dt_min, std::sqrt(m / (kt[i] + n * (k.kn + k.ks))));
+    if (p.body[i] >= 0)
+      continue; // a member turns with its clump (below)
+    const double krt = kr[i] + n * k.ks * p.pos[i].w * p.pos[i].w;
     const double I = 0.4 * m * p.pos[i].w * p.pos[i].w;
-    dt_min = std::min({dt_min, std::sqrt(m / ktr), krt > 0 ? std::sqrt(I / krt) : 1e300});
+    if (krt > 0)
+      dt_min = std::min(dt_min, std::sqrt(I / krt));
   }
+  // A clump turns about each principal axis a with its moment I_a against a member's contacts:
+  // the normal force through the member's centre has the lever o_perp (the member's offset
+  // from the axis), the shear force at most o_perp + r; a long clump with a thin axis is limited
+  // by it, not by its mass.
+  for (const auto& c : clumps)
+    for (size_t m = 0; m < c.member_id.size(); ++m) {
+      const int i = p.index_of[c.member_id[m]];
+      const auto k = own(i);
+      const double n = std::max(nc[i], 1);
+      const V4& o = c.member_body[m];
+      const double o2[3] = {o.y * o.y + o.z * o.z, o.x * o.x + o.z * o.z, o.x * o.x + o.y * o.y};
+      const double I[3] = {c.inertia.x, c.inertia.y, c.inertia.z};
+      for (int a = 0; a < 3; ++a) {
+        const double lever = std::sqrt(o2[a]) + o.w;
+        const double krt = n * (k.kn * o2[a] + k.ks * lever * lever);
+        if (krt > 0 && I[a] > 0)
+          dt_min = std::min(dt_min, std::sqrt(I[a] / krt));
+      }
+    }
   return safety * dt_min;
 }
 

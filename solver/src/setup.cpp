@@ -335,21 +335,27 @@ Setup build_setup(const Scene& sc) {
     const ClumpLibrary lib = read_clumps(file);
     const int m = material(*s);
     const long count = s->params.get_int("count");
+    // Member spheres in the cell hash (as the specimen preparation does): clumps may interlock
+    // in the initial state, so a box holds far more than their bounding spheres would allow.
     std::vector<double> bound;
+    std::vector<std::vector<V4>> members(lib.templates.size());
     double rmax = 0;
-    for (const auto& t : lib.templates) {
-      bound.push_back(bounding_radius(t));
-      rmax = std::max(rmax, bound.back());
+    for (size_t ti = 0; ti < lib.templates.size(); ++ti) {
+      bound.push_back(bounding_radius(lib.templates[ti]));
+      for (const auto& q : lib.templates[ti].spheres) {
+        members[ti].push_back({q[0], q[1], q[2], q[3]});
+        rmax = std::max(rmax, q[3]);
+      }
     }
     Placer pl(v4(s->params.get_vec3("region_lo")), v4(s->params.get_vec3("region_hi")), rmax,
               static_cast<std::uint64_t>(s->params.get_int("seed")));
     for (long k = 0; k < count; ++k) {
       const size_t ti = static_cast<size_t>(pl.rng()() % lib.templates.size());
       V4 c;
-      if (!pl.place(bound[ti], c))
+      std::array<double, 4> q;
+      if (!pl.place_group(members[ti], bound[ti], c, q))
         fail(where(sc, *s), "count", std::to_string(count),
              fmt::format("only {} clumps fit in the box without overlap", k));
-      const auto q = random_quaternion(pl.rng());
       add_clump(e.p, e.clumps, lib.templates[ti], density[m], {c.x, c.y, c.z, 0}, q, m);
     }
   }

@@ -31,7 +31,8 @@ struct Engine {
   void rebuild();
   // Critical time step estimate (PHYSICS.md): min over spheres of sqrt(m/k_tran) and
   // sqrt(I/k_rot), with the bonds' stiffnesses and, for contacts, max(current contacts, 1)
-  // contacts of a sphere's own size; times `safety`.
+  // contacts of a sphere's own size; a clump member's rotation is its clump's, about each
+  // principal axis with the member's lever; times `safety`.
   double critical_dt(double safety = 0.5) const;
   size_t sphere_contacts() const; // pairs in contact at the last force evaluation
   double kinetic_energy() const;
