@@ -187,6 +187,14 @@ TEST_CASE("pullout, reduced: every stage runs, the servo holds, mass is kept, th
   CHECK(mean / n > 0);
   CHECK(d.back() == Approx(1e-3).epsilon(0.02));
   CHECK(report_value(out, "pullout.peak_force [N]") > mean / n);
+  // The slack clamp: the pull starts from a grid that does not push on it (held instead, this
+  // run starts at -8.8 N against a 2.2 kN peak; slack, -0.16 N), and the displacement from there.
+  CHECK(std::abs(report_value(out, "pull.initial_force [N]")) < 1e-3 * report_value(out, "pullout.peak_force [N]"));
+  for (size_t k = 0; k < f.size(); ++k)
+    if (stage[k] == 6) {
+      CHECK(std::abs(d[k]) < 1e-5); // the first row of the pull
+      break;
+    }
   // Mass conserved: every clump placed is still inside the box.
   check_clumps_inside(out, 0, 0.12, 0.075, 0.2);
 }

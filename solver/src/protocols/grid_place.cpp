@@ -65,6 +65,20 @@ void set_clamp_velocity(Setup& st, size_t g, const std::vector<int>& clamp, cons
   }
 }
 
+double clamp_stiffness(const Setup& st, size_t g, const std::vector<int>& clamp) {
+  const int first = st.grids[g].first_id;
+  const size_t n = st.grids[g].spec.spheres.size();
+  std::vector<char> in(n, 0);
+  for (int c : clamp)
+    in[static_cast<size_t>(c)] = 1;
+  auto of = [&](int id) { return id >= first && id < first + static_cast<int>(n) && in[static_cast<size_t>(id - first)]; };
+  double k = 0;
+  for (const auto& b : st.engine.bonds)
+    if (!b.broken && of(b.a) != of(b.b))
+      k += b.kn * b.area;
+  return k;
+}
+
 Specimen cut(const Specimen& s, const std::function<bool(size_t)>& keep) {
   Specimen o = s;
   o.spheres = {};

@@ -45,6 +45,10 @@ void declare_pullout(ParamSet& p) {
          "clamp speed after the ramp, mm/s (seed 003: 5 mm/s; seed 000: 1 mm/min in the laboratory)");
   p.real("ramp", "1.5", Dim::Length, "mm", 0, kInf, false, "the rate rises linearly from zero over this clamp displacement (seed 002: 1-2 mm)");
   p.real("pull_distance", "45", Dim::Length, "mm", 0, kInf, true, "clamp displacement at the end (seed 000: 45 mm)");
+  p.choice("clamp", "slack", {"slack", "held"},
+           "slack: until the pull the clamp follows the grid along x, carrying no force (a geogrid "
+           "cannot push on its clamp: it buckles outside the box), and the pull starts from a "
+           "grid free of the preparation's compression; held: fixed from the grid's insertion");
   p.real("pull_mass_scaling", "0", Dim::None, "", 0, kInf, false,
          "the grid material's mass scaling during the pull (0: keep the scene's); a heavy grid "
          "speeds up the preparation, a light one keeps the pull free of its inertia");
@@ -117,15 +121,37 @@ void build_pullout(Setup& st, const Scene& sc) {
   nl.volume = [A](double z) { return A * z; };
   st.stages.push_back(prep::normal_load(nl, k));
 
+  if (p.get_text("clamp") == "slack")
+    for (auto& stage : st.stages) { // the preparation and the normal load
+      // x_clamp' = c F_x with c K dt = 0.2 (K: the bonds holding the clamp, an upper bound of
+      // the grid's stiffness behind it): the force relaxes by at most a fifth per step.
+      auto inner = stage.control;
+      stage.control = [=](Setup& s, double t) {
+        if (inner)
+          inner(s, t);
+        if (s.grids[g].first_id < 0)
+          return;
+        const double K = clamp_stiffness(s, g, clamp);
+        const double vx = K > 0 ? 0.2 * clamp_force(s, g, clamp).x / (K * s.engine.dt) : 0.0;
+        set_clamp_velocity(s, g, clamp, {vx, 0, 0, 0});
+      };
+    }
+
   const double v = p.get_real("pull_rate"), ramp = p.get_real("ramp"), dist = p.get_real("pull_distance");
   const double t_ramp = ramp > 0 ? 2 * ramp / v : 0;
   auto clamp_f = [=](const Setup& s) { return clamp_force(s, g, clamp).x; }; // the resistance, +x
-  auto clamp_disp = [=](const Setup& s) { return -clamp_displacement(s, g, clamp).x; };
+  // Clamp displacement from where the pull starts.
+  auto clamp_disp = [=](const Setup& s) {
+    return -clamp_displacement(s, g, clamp).x + report_get(s.report, "pull.clamp_x0 [m]", 0.0);
+  };
   const double pull_ms = p.get_real("pull_mass_scaling");
   const int gm = st.material_id(gr.material, where);
   Stage s7;
   s7.name = "pull";
   s7.enter = [=](Setup& s) {
+    set_clamp_velocity(s, g, clamp, {});
+    report_set(s.report, "pull.clamp_x0 [m]", clamp_displacement(s, g, clamp).x);
+    report_set(s.report, "pull.initial_force [N]", clamp_f(s));
     if (pull_ms > 0) {
       s.set_mass_scaling(gm, pull_ms);
       s.retime("pull");
