@@ -12,6 +12,7 @@
 // settled state is kept next to this program (settled_N.txt, the shared states' format, about an
 // hour to make at 10^6 on two threads here) and reused; 300 timed steps.
 // Usage: bench_solver [--threads T] [--repeat R] N [N ...]   (default 2000 10000 50000)
+#include "rss.hpp"
 #include "interlock/solver/engine.hpp"
 
 #include <algorithm>
@@ -37,15 +38,6 @@ std::string find_start(int n) {
       return p.string();
   }
   return "";
-}
-
-long rss_kb() {
-  std::ifstream f("/proc/self/status");
-  std::string line;
-  while (std::getline(f, line))
-    if (line.rfind("VmRSS:", 0) == 0)
-      return std::atol(line.c_str() + 6);
-  return 0;
 }
 
 // The start state, laid tx x ty times side by side (the columns' walls between the copies

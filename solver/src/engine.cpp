@@ -29,6 +29,7 @@ void Engine::rebuild() {
     return bonded_.count((static_cast<std::uint64_t>(x) << 32) | y) != 0;
   }, threads);
   build_wall_candidates(p, walls, nl.skin);
+  clump_order_ = clump_memory_order(p, clumps);
 }
 
 void Engine::refresh_bonded() {
@@ -135,7 +136,7 @@ void Engine::step() {
   wall_forces(p, walls, table, dt, threads);
   integrate_spheres(p, gravity, dt, alpha, threads);
   if (!clumps.empty())
-    integrate_clumps(p, clumps, gravity, dt, alpha, threads);
+    integrate_clumps(p, clumps, clump_order_, gravity, dt, alpha, threads);
   for (auto& w : walls) {
     if (w.servo) {
       // Stress control along the normal: approach while the spheres push less than the target.

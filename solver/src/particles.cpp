@@ -70,16 +70,37 @@ std::vector<std::int32_t> spatial_order(const Particles& p, double cell) {
   long dim[3];
   for (int k = 0; k < 3; ++k)
     dim[k] = std::max(1L, static_cast<long>((hi[k] - lo[k]) / cell) + 1);
-  std::vector<std::uint64_t> key(n);
+  // A clump's members go together, in the cell of their mean position (the clump's integration
+  // then reads and writes them in a row); free spheres by their own cell, in index order.
+  std::vector<V4> centre;
+  for (size_t i = 0; i < n; ++i)
+    if (p.body[i] >= 0) {
+      if (static_cast<size_t>(p.body[i]) >= centre.size())
+        centre.resize(p.body[i] + 1);
+      V4& c = centre[p.body[i]];
+      c = {c.x + p.pos[i].x, c.y + p.pos[i].y, c.z + p.pos[i].z, c.w + 1};
+    }
+  struct Key {
+    std::uint64_t cell, group;
+    bool operator<(const Key& o) const { return cell != o.cell ? cell < o.cell : group < o.group; }
+  };
+  std::vector<Key> key(n);
   for (size_t i = 0; i < n; ++i) {
-    const auto& q = p.pos[i];
-    const long cx = static_cast<long>((q.x - lo[0]) / cell), cy = static_cast<long>((q.y - lo[1]) / cell),
-               cz = static_cast<long>((q.z - lo[2]) / cell);
-    key[i] = (static_cast<std::uint64_t>((cz * dim[1] + cy) * dim[0] + cx) << 32) | i;
+    V4 q = p.pos[i];
+    std::uint64_t group = (std::uint64_t{1} << 63) | i;
+    if (p.body[i] >= 0) {
+      const V4& c = centre[p.body[i]];
+      q = {c.x / c.w, c.y / c.w, c.z / c.w, 0};
+      group = (static_cast<std::uint64_t>(p.body[i]) << 32) | i;
+    }
+    auto at = [&](double v, int k) {
+      return std::clamp(static_cast<long>((v - lo[k]) / cell), 0L, dim[k] - 1);
+    };
+    key[i] = {static_cast<std::uint64_t>((at(q.z, 2) * dim[1] + at(q.y, 1)) * dim[0] + at(q.x, 0)), group};
   }
   std::sort(key.begin(), key.end());
   for (size_t k = 0; k < n; ++k)
-    order[k] = static_cast<std::int32_t>(key[k] & 0xffffffffu);
+    order[k] = static_cast<std::int32_t>(key[k].group & 0xffffffffu);
   return order;
 }
 

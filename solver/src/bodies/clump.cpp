@@ -1,6 +1,8 @@
 #include "interlock/solver/bodies/clump.hpp"
 
+#include <algorithm>
 #include <cmath>
+#include <utility>
 
 namespace interlock::solver {
 namespace {
@@ -28,9 +30,10 @@ double comp(const V4& v, int k) { return k == 0 ? v.x : k == 1 ? v.y : v.z; }
 // the body-frame momentum pi turns by -theta about the same axis.
 void axis_flow(Q& q, V4& pi, const V4& I, int k, double h) {
   const double th = h * comp(pi, k) / comp(I, k);
-  const double c = std::cos(th), s = std::sin(th);
-  Q r{std::cos(th / 2), 0, 0, 0};
-  const double sh = std::sin(th / 2);
+  // One sine and cosine of the half angle give the quaternion and the full angle's.
+  const double sh = std::sin(th / 2), ch = std::cos(th / 2);
+  const double c = 1 - 2 * sh * sh, s = 2 * sh * ch;
+  Q r{ch, 0, 0, 0};
   if (k == 0) {
     r[1] = sh;
     pi = {pi.x, c * pi.y + s * pi.z, -s * pi.y + c * pi.z, 0};
@@ -48,6 +51,20 @@ double damp(double f, double v, double a) {
   return f - a * std::abs(f) * (v > 0 ? 1.0 : v < 0 ? -1.0 : 0.0);
 }
 
+// The members from the body state, with the body's angular velocity w.
+void place(Particles& p, const Clump& c, const V4& w) {
+  for (size_t m = 0; m < c.member_id.size(); ++m) {
+    const int i = p.index_of[c.member_id[m]];
+    const V4 r = rotate(c.q, c.member_body[m]);
+    const double rad = p.pos[i].w;
+    p.pos[i] = {c.x.x + r.x, c.x.y + r.y, c.x.z + r.z, rad};
+    const double iv = p.vel[i].w, iw = p.omega[i].w;
+    p.vel[i] = c.v + cross(w, r);
+    p.vel[i].w = iv;
+    p.omega[i] = {w.x, w.y, w.z, iw};
+  }
+}
+
 } // namespace
 
 V4 Clump::to_world(const V4& b) const { return rotate(q, b); }
@@ -63,19 +80,7 @@ double Clump::kinetic_energy() const {
          0.5 * (pi.x * pi.x / inertia.x + pi.y * pi.y / inertia.y + pi.z * pi.z / inertia.z);
 }
 
-void place_members(Particles& p, const Clump& c) {
-  const V4 w = c.omega();
-  for (size_t m = 0; m < c.member_id.size(); ++m) {
-    const int i = p.index_of[c.member_id[m]];
-    const V4 r = c.to_world(c.member_body[m]);
-    const double rad = p.pos[i].w;
-    p.pos[i] = {c.x.x + r.x, c.x.y + r.y, c.x.z + r.z, rad};
-    const double iv = p.vel[i].w, iw = p.omega[i].w;
-    p.vel[i] = c.v + cross(w, r);
-    p.vel[i].w = iv;
-    p.omega[i] = {w.x, w.y, w.z, iw};
-  }
-}
+void place_members(Particles& p, const Clump& c) { place(p, c, c.omega()); }
 
 int add_clump(Particles& p, std::vector<Clump>& clumps, const ClumpTemplate& t, double density,
               const V4& x, const std::array<double, 4>& q, int material) {
@@ -97,13 +102,25 @@ int add_clump(Particles& p, std::vector<Clump>& clumps, const ClumpTemplate& t, 
   return index;
 }
 
-void integrate_clumps(Particles& p, std::vector<Clump>& clumps, const V4& g, double dt, double alpha,
-                      int threads) {
+std::vector<std::int32_t> clump_memory_order(const Particles& p, const std::vector<Clump>& clumps) {
+  std::vector<std::pair<std::int32_t, std::int32_t>> first(clumps.size());
+  for (size_t c = 0; c < clumps.size(); ++c)
+    first[c] = {clumps[c].member_id.empty() ? -1 : p.index_of[clumps[c].member_id[0]], static_cast<std::int32_t>(c)};
+  std::sort(first.begin(), first.end());
+  std::vector<std::int32_t> order(clumps.size());
+  for (size_t k = 0; k < first.size(); ++k)
+    order[k] = first[k].second;
+  return order;
+}
+
+void integrate_clumps(Particles& p, std::vector<Clump>& clumps, const std::vector<std::int32_t>& order,
+                      const V4& g, double dt, double alpha, int threads) {
   // Each clump reads its members' forces and writes only its own members: independent.
   const long nc = static_cast<long>(clumps.size());
+  const bool ordered = order.size() == clumps.size();
 #pragma omp parallel for num_threads(threads) schedule(static)
-  for (long ci = 0; ci < nc; ++ci) {
-    auto& c = clumps[ci];
+  for (long k = 0; k < nc; ++k) {
+    auto& c = clumps[ordered ? order[k] : k];
     V4 F{c.mass * g.x, c.mass * g.y, c.mass * g.z, 0}, T{};
     for (size_t m = 0; m < c.member_id.size(); ++m) {
       const int i = p.index_of[c.member_id[m]];
@@ -130,8 +147,8 @@ void integrate_clumps(Particles& p, std::vector<Clump>& clumps, const V4& g, dou
     for (double& x : c.q)
       x /= n;
     c.L = rotate(c.q, pi);
-    place_members(p, c);
-    const V4 w = c.omega();
+    const V4 w = rotate(c.q, {pi.x / c.inertia.x, pi.y / c.inertia.y, pi.z / c.inertia.z, 0});
+    place(p, c, w);
     for (auto id : c.member_id) {
       V4& r = p.rot[p.index_of[id]];
       r.x += dt * w.x, r.y += dt * w.y, r.z += dt * w.z;

@@ -39,11 +39,16 @@ struct Engine {
   // Mean |net force| over mean |contact force| of the free spheres and clumps (1 when nothing
   // touches but something is pushed, as in free fall; 0 when nothing is pushed at all).
   double unbalanced_force_ratio() const;
-  void after_load() { refresh_bonded(); } // derived state after a checkpoint is read
+  // Derived state after a checkpoint is read.
+  void after_load() {
+    refresh_bonded();
+    clump_order_ = clump_memory_order(p, clumps);
+  }
 
 private:
   std::unordered_set<std::uint64_t> bonded_; // intact bonds, by stable ids
   size_t bonds_seen_ = ~size_t{0};
+  std::vector<std::int32_t> clump_order_; // clumps by their members' place in memory (any order is correct)
   void refresh_bonded();
 };
 

@@ -34,7 +34,8 @@ struct Particles {
   void refresh_index();
 };
 
-// Cell-order permutation: spheres sorted by the cell (of size `cell`) their centre lies in.
+// Cell-order permutation: spheres sorted by the cell (of size `cell`) their centre lies in; a
+// clump's members together, in the cell of their mean position.
 std::vector<std::int32_t> spatial_order(const Particles& p, double cell);
 
 } // namespace interlock::solver

@@ -32,9 +32,13 @@ struct Clump {
 int add_clump(Particles& p, std::vector<Clump>& clumps, const ClumpTemplate& t, double density,
               const V4& x, const std::array<double, 4>& q, int material);
 
-// Sums member forces, integrates the bodies (gravity, local damping alpha) and moves members.
-void integrate_clumps(Particles& p, std::vector<Clump>& clumps, const V4& gravity, double dt,
-                      double alpha, int threads = 1);
+// Sums member forces, integrates the bodies (gravity, local damping alpha) and moves members,
+// visiting the clumps in `order` (each clump is independent of the others, so any order gives
+// the same result; memory order, clump_memory_order, reads and writes the members in a row).
+void integrate_clumps(Particles& p, std::vector<Clump>& clumps, const std::vector<std::int32_t>& order,
+                      const V4& gravity, double dt, double alpha, int threads = 1);
+// The clumps in the order of their first members in the sphere arrays.
+std::vector<std::int32_t> clump_memory_order(const Particles& p, const std::vector<Clump>& clumps);
 
 // Places the members from the body state (positions, velocities, spins).
 void place_members(Particles& p, const Clump& c);
