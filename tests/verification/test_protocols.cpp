@@ -187,9 +187,20 @@ TEST_CASE("pullout, reduced: every stage runs, the servo holds, mass is kept, th
   CHECK(mean / n > 0);
   CHECK(d.back() == Approx(1e-3).epsilon(0.02));
   CHECK(report_value(out, "pullout.peak_force [N]") > mean / n);
-  // The slack clamp: the pull starts from a grid that does not push on it (held instead, this
-  // run starts at -8.8 N against a 2.2 kN peak; slack, -0.16 N), and the displacement from there.
-  CHECK(std::abs(report_value(out, "pull.initial_force [N]")) < 1e-3 * report_value(out, "pullout.peak_force [N]"));
+  // The slack clamp carries no force until the pull: held instead, this run's clamp carries a
+  // mean |F| of 29 N under the normal load and 8.8 N when the pull starts, against a 2.2 kN
+  // peak; slack, 1.1 N and 0.06 N. The displacement counts from the pull's start.
+  const double peak = report_value(out, "pullout.peak_force [N]");
+  CHECK(std::abs(report_value(out, "pull.initial_force [N]")) < 1e-3 * peak);
+  double load_mean = 0;
+  int load_n = 0;
+  for (size_t k = 0; k < f.size(); ++k)
+    if (stage[k] == 5) {
+      load_mean += std::abs(f[k]);
+      ++load_n;
+    }
+  REQUIRE(load_n > 10);
+  CHECK(load_mean / load_n < 3e-3 * peak);
   for (size_t k = 0; k < f.size(); ++k)
     if (stage[k] == 6) {
       CHECK(std::abs(d[k]) < 1e-5); // the first row of the pull

@@ -75,7 +75,7 @@ double clamp_stiffness(const Setup& st, size_t g, const std::vector<int>& clamp)
   double k = 0;
   for (const auto& b : st.engine.bonds)
     if (!b.broken && of(b.a) != of(b.b))
-      k += b.kn * b.area;
+      k += (b.kn + b.ks) * b.area;
   return k;
 }
 

@@ -11,6 +11,7 @@
 #include "interlock/core/error.hpp"
 
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <fmt/format.h>
 #include <limits>
@@ -123,16 +124,25 @@ void build_pullout(Setup& st, const Scene& sc) {
 
   if (p.get_text("clamp") == "slack")
     for (auto& stage : st.stages) { // the preparation and the normal load
-      // x_clamp' = c F_x with c K dt = 0.2 (K: the bonds holding the clamp, an upper bound of
-      // the grid's stiffness behind it): the force relaxes by at most a fifth per step.
+      // x_clamp' = c F_x with c K dt = 1 (K: the bonds holding the clamp, (k_n + k_s) A each,
+      // an upper bound of the grid's stiffness behind it): the clamp moves at most as far as
+      // frees it in one step, never past.
+      // K is recomputed when bonds are added or break (a softening bond only lowers the true
+      // stiffness, so the cached one stays an upper bound).
       auto inner = stage.control;
+      auto cache = std::make_shared<std::array<double, 3>>(std::array<double, 3>{-1, -1, 0});
       stage.control = [=](Setup& s, double t) {
         if (inner)
           inner(s, t);
         if (s.grids[g].first_id < 0)
           return;
-        const double K = clamp_stiffness(s, g, clamp);
-        const double vx = K > 0 ? 0.2 * clamp_force(s, g, clamp).x / (K * s.engine.dt) : 0.0;
+        auto& [nb, broken, K] = *cache;
+        if (nb != static_cast<double>(s.engine.bonds.size()) || broken != s.engine.bonds_broken) {
+          nb = static_cast<double>(s.engine.bonds.size());
+          broken = s.engine.bonds_broken;
+          K = clamp_stiffness(s, g, clamp);
+        }
+        const double vx = K > 0 ? clamp_force(s, g, clamp).x / (K * s.engine.dt) : 0.0;
         set_clamp_velocity(s, g, clamp, {vx, 0, 0, 0});
       };
     }

@@ -26,8 +26,8 @@ std::vector<int> set_clamp(Specimen& s, const std::function<bool(const Vec3&)>& 
 V4 clamp_force(const Setup& st, size_t g, const std::vector<int>& clamp);
 V4 clamp_displacement(const Setup& st, size_t g, const std::vector<int>& clamp);
 void set_clamp_velocity(Setup& st, size_t g, const std::vector<int>& clamp, const V4& v);
-// The axial stiffness holding the clamp to the rest of the grid: k_n A summed over the intact
-// bonds with one end in the clamp, N/m.
+// An upper bound of the stiffness holding the clamp to the rest of the grid: (k_n + k_s) A
+// summed over the intact bonds with one end in the clamp, N/m.
 double clamp_stiffness(const Setup& st, size_t g, const std::vector<int>& clamp);
 
 // Keeps only the spheres `keep` accepts, with the bonds between them (a specimen cut from a
