@@ -56,7 +56,7 @@ TEST_CASE("prepared state: sheared from the saved specimen, the run ends bit for
           report_value(path("state_whole.h5"), "shear.peak_force [N]"));
   }
   { // a preparation key, or a loading key that already acted, is refused, naming it; nothing written
-    r = run("state_bad.h5", from("walls.state") + " --set protocol.dry_density=1250");
+    r = run("state_bad.h5", from("walls.state") + " --set protocol.dry_density=1200");
     CHECK(r.code != 0);
     CHECK_THAT(r.err, Contains("dry_density") && Contains("prepared by a different scene"));
     r = run("state_load.h5", save("load.state", "normal.load"));
