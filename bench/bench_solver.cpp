@@ -20,6 +20,7 @@
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
+#include <cstring>
 #include <filesystem>
 #include <fstream>
 #include <sstream>
@@ -135,6 +136,23 @@ std::string settled_state(const std::string& tile, int tx, int ty, int n, int th
   return path;
 }
 
+// A hash of every sphere's position and velocity bits in id order: equal hashes mean the same
+// numbers (a change of the kernels must not change them at the same thread count).
+unsigned long long state_hash(const Engine& e) {
+  std::vector<int> by_id(e.p.size());
+  for (size_t i = 0; i < e.p.size(); ++i)
+    by_id[e.p.id[i]] = static_cast<int>(i);
+  unsigned long long h = 1469598103934665603ull;
+  for (int i : by_id)
+    for (const double* v : {&e.p.pos[i].x, &e.p.vel[i].x})
+      for (int c = 0; c < 3; ++c) {
+        unsigned long long b;
+        std::memcpy(&b, v + c, sizeof b);
+        h = (h ^ b) * 1099511628211ull;
+      }
+  return h;
+}
+
 } // namespace
 
 int main(int argc, char** argv) {
@@ -174,6 +192,7 @@ int main(int argc, char** argv) {
     std::vector<double> rates;
     double cpp = 0, kb = 0, epp = 0;
     long builds = 0;
+    unsigned long long hash = 0;
     for (int r = 0; r < repeat; ++r) {
       const long before = rss_kb();
       Engine e = setup(path, tx, ty);
@@ -190,14 +209,15 @@ int main(int argc, char** argv) {
       cpp = 2.0 * e.sphere_contacts() / e.p.size();
       epp = static_cast<double>(e.nl.entries()) / e.p.size();
       builds = e.nl.builds - b0;
+      hash = state_hash(e);
     }
     std::sort(rates.begin(), rates.end());
     if (path.find("settled_") != std::string::npos)
       std::printf("bench_solver: N=%d is start_50000 laid side by side and settled (%s)\n", n, path.c_str());
     std::printf("bench_solver: N=%d threads=%d steps=%ld: %.2f M particle-steps/s (median of %d; "
-                "min %.2f max %.2f), contacts/particle %.3f, neighbour entries/particle %.2f, rebuilds %ld, memory %.0f B/sphere\n",
+                "min %.2f max %.2f), contacts/particle %.3f, neighbour entries/particle %.2f, rebuilds %ld, memory %.0f B/sphere, state %016llx\n",
                 n, threads, steps, rates[rates.size() / 2] / 1e6, repeat, rates.front() / 1e6,
-                rates.back() / 1e6, cpp, epp, builds, kb);
+                rates.back() / 1e6, cpp, epp, builds, kb, hash);
   }
   return 0;
 }

@@ -7,19 +7,27 @@ add_library(interlock_solver
 
 target_include_directories(interlock_solver PUBLIC include)
 target_link_libraries(interlock_solver PUBLIC interlock_core OpenMP::OpenMP_CXX PRIVATE tomlplusplus::tomlplusplus)
-# The contact loop is vectorised: AVX2 and FMA (x86-64-v3) when the building machine has them
-# (the build is on the machine that runs it), else x86-64-v2. -fno-math-errno and
+# The solver is built for the building machine (the build is on the machine that runs it): AVX2
+# and FMA (x86-64-v3) where it has them, else x86-64-v2; the pair loop (pair_forces.cpp) with
+# AVX-512 (x86-64-v4, 8 doubles a vector) where the machine has that. -fno-math-errno and
 # -fno-trapping-math let the compiler vectorise sqrt and the branch-free selects; no fused
-# multiply-adds (-ffp-contract=off), so the results are the same IEEE ones with or without AVX2.
+# multiply-adds (-ffp-contract=off), so the pair loop's results are the same IEEE ones whatever
+# the vector width (checked: bench_solver's state hash). Only the pair loop gets AVX-512: Eigen's
+# 8-wide reductions elsewhere (clumps, grids) would sum in another order than its 4-wide ones.
 include(CheckCXXSourceRuns)
 check_cxx_source_runs("int main() { return __builtin_cpu_supports(\"avx2\") && __builtin_cpu_supports(\"fma\") ? 0 : 1; }"
                       INTERLOCK_HOST_AVX2)
+check_cxx_source_runs("int main() { return __builtin_cpu_supports(\"avx512f\") && __builtin_cpu_supports(\"avx512vl\") && __builtin_cpu_supports(\"avx512bw\") && __builtin_cpu_supports(\"avx512dq\") && __builtin_cpu_supports(\"avx512cd\") ? 0 : 1; }"
+                      INTERLOCK_HOST_AVX512)
 if(INTERLOCK_HOST_AVX2)
   set(INTERLOCK_ARCH -march=x86-64-v3)
 else()
   set(INTERLOCK_ARCH -march=x86-64-v2)
 endif()
 target_compile_options(interlock_solver PRIVATE -O3 ${INTERLOCK_ARCH} -fno-math-errno -fno-trapping-math -ffp-contract=off)
+if(INTERLOCK_HOST_AVX512)
+  set_source_files_properties(src/pair_forces.cpp PROPERTIES COMPILE_OPTIONS "-march=x86-64-v4;-mprefer-vector-width=512")
+endif()
 
 add_executable(solver app/main.cpp)
 target_link_libraries(solver PRIVATE interlock_solver CLI11::CLI11)

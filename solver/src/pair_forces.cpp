@@ -173,9 +173,18 @@ void scatter(Particles& P, NeighborList& nl, PairBatch& b, double dt, int own_en
     columns(_mm256_loadu_pd(b.fsx + q0), _mm256_loadu_pd(b.fsy + q0), _mm256_loadu_pd(b.fsz + q0), one,
             &h[0].x, &h[1].x, &h[2].x, &h[3].x);
     for (int u = 0; u < 4; ++u) {
-      const int k = b.k[q0 + u];
+      const int k = b.k[q0 + u], i = b.i[q0 + u], j = nl.j[k];
       nl.fs[k] = h[u];
-      put(P, b.i[q0 + u], nl.j[k], f[u], ti[u], tj[u], own_end, spill);
+      // Whole-vector adds (the loads' w are 0, so the state's w stay as they are).
+      const __m256d fu = load(f[u]);
+      _mm256_store_pd(&P.force[i].x, _mm256_sub_pd(load(P.force[i]), fu));
+      _mm256_store_pd(&P.torque[i].x, _mm256_add_pd(load(P.torque[i]), load(ti[u])));
+      if (j < own_end) {
+        _mm256_store_pd(&P.force[j].x, _mm256_add_pd(load(P.force[j]), fu));
+        _mm256_store_pd(&P.torque[j].x, _mm256_add_pd(load(P.torque[j]), load(tj[u])));
+      } else {
+        spill.push_back({j, f[u], tj[u]});
+      }
     }
   }
 #endif
