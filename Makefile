@@ -16,10 +16,12 @@ SUDO := $(shell [ "$$(id -u)" = 0 ] || echo sudo)
 STAMP := $(BUILD)/.deps-ok
 
 .PHONY: deps configure build test demo bench clean rib-tension pullout direct-shear shear-run \
-  aperture-extension triaxial triaxial-run pullout-ballast diagnose-demo diagnose-shear-proof
+  aperture-extension triaxial triaxial-run pullout-ballast pullout-ballast-seeds diagnose-demo diagnose-shear-proof
 
 # Laboratory tests (docs/protocols.md). SIZE=small (default, minutes) or paper (seed dimensions).
 SIZE      ?= small
+# Packing seed of the specimen preparation (protocol.seed): repeat a test on other packings.
+SEED      ?= 1
 GRID      ?= seed000-biaxial65
 DIRECTION ?= MD CMD
 STRESSES  ?= 12.5 25 50
@@ -55,6 +57,7 @@ TRI_APERTURES_small = 4x3
 TRI_APERTURES_paper = 8x6
 # Pullout in ballast: the triangular and the square grid of seed 003 in the same box.
 BALLAST_GRIDS ?= seed003-triangular75 seed003-square65
+BALLAST_SEEDS ?= 1 2 3
 BALLAST_SIZE_small = examples/07-pullout-ballast/scene.toml
 BALLAST_SIZE_paper = examples/07-pullout-ballast/scene.toml --set protocol.length=600mm --set protocol.width=400mm \
   --set protocol.height=400mm --set protocol.pull_distance=50mm
@@ -155,7 +158,7 @@ $(OUT)/pullout/%kPa/report.csv: $(OUT)/pullout/inputs.stamp
 	@mkdir -p $(OUT)/pullout/$*kPa
 	$(BUILD)/solver/solver $(PULL_SIZE_$(SIZE)) -o $(OUT)/pullout/$*kPa/run.h5 -q \
 	  --set grid.g.file=$(OUT)/pullout/grid.h5 --set protocol.library=$(OUT)/pullout/clumps.h5 \
-	  --set protocol.normal_stress=$*kPa --threads $(PULL_THREADS) --vtk $(OUT)/pullout/$*kPa/vtk
+	  --set protocol.normal_stress=$*kPa --set protocol.seed=$(SEED) --threads $(PULL_THREADS) --vtk $(OUT)/pullout/$*kPa/vtk
 	$(BUILD)/postproc/postproc curves $(OUT)/pullout/$*kPa/run.h5 --stage pull --x pullout.displacement --y pullout.force_per_m \
 	  -o $(OUT)/pullout/$*kPa -q
 	$(BUILD)/postproc/postproc report $(OUT)/pullout/$*kPa/run.h5 -o $(OUT)/pullout/$*kPa -q
@@ -184,7 +187,7 @@ shear-run:
 	@mkdir -p $(RUN)
 	$(BUILD)/solver/solver $(SHEAR_SIZE_$(SIZE)) -o $(RUN)/run.h5 -q --threads $(SHEAR_THREADS) \
 	  --set grid.g.file=$(OUT)/direct-shear/grid.h5 --set protocol.library=$(OUT)/direct-shear/clumps.h5 \
-	  --set protocol.normal_stress=$(SIGMA)kPa $(EXTRA) --vtk $(RUN)/vtk
+	  --set protocol.normal_stress=$(SIGMA)kPa --set protocol.seed=$(SEED) $(EXTRA) --vtk $(RUN)/vtk
 	$(BUILD)/postproc/postproc curves $(RUN)/run.h5 --stage shear --x shear.displacement --y shear.stress -o $(RUN) -q
 	mv $(RUN)/curve.csv $(RUN)/stress.csv && mv $(RUN)/curve.png $(RUN)/stress.png
 	$(BUILD)/postproc/postproc curves $(RUN)/run.h5 --stage shear --x shear.displacement --y shear.vertical -o $(RUN) -q
@@ -207,10 +210,19 @@ $(OUT)/pullout-ballast/%/report.csv: $(OUT)/pullout-ballast/clumps.h5
 	  -o $(OUT)/pullout-ballast/$*/grid.h5 --png $(OUT)/pullout-ballast/$*/grid.png -q
 	$(BUILD)/solver/solver $(BALLAST_SIZE_$(SIZE)) -o $(OUT)/pullout-ballast/$*/run.h5 -q --threads 1 \
 	  --set grid.g.file=$(OUT)/pullout-ballast/$*/grid.h5 --set protocol.library=$(OUT)/pullout-ballast/clumps.h5 \
+	  --set protocol.seed=$(SEED) \
 	  --vtk $(OUT)/pullout-ballast/$*/vtk
 	$(BUILD)/postproc/postproc curves $(OUT)/pullout-ballast/$*/run.h5 --stage pull --x pullout.displacement \
 	  --y pullout.force_per_m -o $(OUT)/pullout-ballast/$* -q
 	$(BUILD)/postproc/postproc report $(OUT)/pullout-ballast/$*/run.h5 -o $(OUT)/pullout-ballast/$* -q
+
+# The same over several packings (BALLAST_SEEDS), each in OUT/pullout-ballast-seeds/seedS/,
+# then the mean over the packings.
+pullout-ballast-seeds: $(foreach s,$(BALLAST_SEEDS),$(OUT)/pullout-ballast-seeds/seed$(s)/pullout-ballast/summary.csv)
+	@examples/07-pullout-ballast/seeds.sh $(OUT)/pullout-ballast-seeds "$(BALLAST_SEEDS)" $(BALLAST_GRIDS)
+
+$(OUT)/pullout-ballast-seeds/seed%/pullout-ballast/summary.csv:
+	@$(MAKE) --no-print-directory pullout-ballast SEED=$* OUT=$(OUT)/pullout-ballast-seeds/seed$*
 
 # Two-aperture extension: one run of a 2 x 1 aperture specimen.
 aperture-extension: build
@@ -251,7 +263,7 @@ triaxial-run:
 	@mkdir -p $(RUN)
 	$(BUILD)/solver/solver $(TRI_SIZE_$(SIZE)) -o $(RUN)/run.h5 -q --threads 1 \
 	  --set grid.g.file=$(OUT)/triaxial/grid.h5 --set protocol.library=$(OUT)/triaxial/clumps.h5 \
-	  --set protocol.confining_stress=$(CONFINING)kPa --set protocol.cycles=$(CYCLES_$(SIZE)) $(EXTRA) --vtk $(RUN)/vtk
+	  --set protocol.confining_stress=$(CONFINING)kPa --set protocol.cycles=$(CYCLES_$(SIZE)) --set protocol.seed=$(SEED) $(EXTRA) --vtk $(RUN)/vtk
 	$(BUILD)/postproc/postproc curves $(RUN)/run.h5 --x time --y triaxial.settlement -o $(RUN) -q
 	$(BUILD)/postproc/postproc report $(RUN)/run.h5 -o $(RUN) -q
 

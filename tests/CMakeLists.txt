@@ -5,3 +5,6 @@ add_subdirectory(verification)
 add_test(NAME test_names_are_discoverable
   COMMAND sh -c "! grep -rn 'TEST_CASE(\"[^\"]*;' '${CMAKE_SOURCE_DIR}/tests'")
 add_subdirectory(diagnose)
+# The pipelines' shell summaries on synthetic curves with known answers.
+add_test(NAME "pullout-ballast-seeds: per-packing figures and means of known curves, a missing packing refused"
+  COMMAND sh ${CMAKE_SOURCE_DIR}/tests/scripts/ballast_seeds.sh ${CMAKE_SOURCE_DIR})
