@@ -139,17 +139,28 @@ void gather(const Particles& P, const NeighborList& nl, const ContactTable& t, P
 }
 
 // A pair's loads into the state (i's always; j's if below `own_end`, the thread's block, else
-// spilled).
+// spilled). With AVX2 as whole vectors (the loads' w are 0, so the state's w stay as they are).
 inline void put(Particles& P, int i, int j, const V4& f, const V4& ti, const V4& tj, int own_end,
                 std::vector<PairSpill>& spill) {
+#if defined(__AVX2__)
+  const __m256d fv = load(f);
+  _mm256_store_pd(&P.force[i].x, _mm256_sub_pd(load(P.force[i]), fv));
+  _mm256_store_pd(&P.torque[i].x, _mm256_add_pd(load(P.torque[i]), load(ti)));
+  if (j < own_end) {
+    _mm256_store_pd(&P.force[j].x, _mm256_add_pd(load(P.force[j]), fv));
+    _mm256_store_pd(&P.torque[j].x, _mm256_add_pd(load(P.torque[j]), load(tj)));
+    return;
+  }
+#else
   sub(P.force[i], f);
   add(P.torque[i], ti);
   if (j < own_end) {
     add(P.force[j], f);
     add(P.torque[j], tj);
-  } else {
-    spill.push_back({j, f, tj});
+    return;
   }
+#endif
+  spill.push_back({j, f, tj});
 }
 
 // Loads of the batch into the state and the histories into the list: four pairs at a time
@@ -173,18 +184,9 @@ void scatter(Particles& P, NeighborList& nl, PairBatch& b, double dt, int own_en
     columns(_mm256_loadu_pd(b.fsx + q0), _mm256_loadu_pd(b.fsy + q0), _mm256_loadu_pd(b.fsz + q0), one,
             &h[0].x, &h[1].x, &h[2].x, &h[3].x);
     for (int u = 0; u < 4; ++u) {
-      const int k = b.k[q0 + u], i = b.i[q0 + u], j = nl.j[k];
+      const int k = b.k[q0 + u];
       nl.fs[k] = h[u];
-      // Whole-vector adds (the loads' w are 0, so the state's w stay as they are).
-      const __m256d fu = load(f[u]);
-      _mm256_store_pd(&P.force[i].x, _mm256_sub_pd(load(P.force[i]), fu));
-      _mm256_store_pd(&P.torque[i].x, _mm256_add_pd(load(P.torque[i]), load(ti[u])));
-      if (j < own_end) {
-        _mm256_store_pd(&P.force[j].x, _mm256_add_pd(load(P.force[j]), fu));
-        _mm256_store_pd(&P.torque[j].x, _mm256_add_pd(load(P.torque[j]), load(tj[u])));
-      } else {
-        spill.push_back({j, f[u], tj[u]});
-      }
+      put(P, b.i[q0 + u], nl.j[k], f[u], ti[u], tj[u], own_end, spill);
     }
   }
 #endif
