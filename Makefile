@@ -221,7 +221,8 @@ $(OUT)/pullout-ballast/%/report.csv: $(OUT)/pullout-ballast/clumps.h5
 pullout-ballast-seeds: $(foreach s,$(BALLAST_SEEDS),$(OUT)/pullout-ballast-seeds/seed$(s)/pullout-ballast/summary.csv)
 	@examples/07-pullout-ballast/seeds.sh $(OUT)/pullout-ballast-seeds "$(BALLAST_SEEDS)" $(BALLAST_GRIDS)
 
-$(OUT)/pullout-ballast-seeds/seed%/pullout-ballast/summary.csv:
+# (built first: the packings' makes then find nothing to build and do not race in one build dir)
+$(OUT)/pullout-ballast-seeds/seed%/pullout-ballast/summary.csv: | build
 	@$(MAKE) --no-print-directory pullout-ballast SEED=$* OUT=$(OUT)/pullout-ballast-seeds/seed$*
 
 # Two-aperture extension: one run of a 2 x 1 aperture specimen.
