@@ -109,22 +109,11 @@ void Engine::step() {
   }
   if (walls_moved || nl.stale(p, threads) || bonds_seen_ != bonds.size())
     rebuild();
-  if (threads > 1) {
-    const long n = static_cast<long>(p.size());
-#pragma omp parallel for num_threads(threads) schedule(static)
-    for (long i = 0; i < n; ++i) {
-      p.force[i] = V4{};
-      p.torque[i] = V4{};
-    }
-  } else {
-    std::fill(p.force.begin(), p.force.end(), V4{});
-    std::fill(p.torque.begin(), p.torque.end(), V4{});
-  }
   for (auto& w : walls) {
     w.force = V4{};
     w.kn_sum = 0;
   }
-  pair_forces(p, nl, table, dt, threads, buffers);
+  pair_forces(p, nl, table, dt, threads, buffers); // sets the loads; bonds and walls add theirs
   if (!bonds.empty()) {
     const int broke = bond_forces(p, bonds, table, dt, threads, buffers);
     if (broke > 0) {

@@ -271,6 +271,8 @@ void pair_forces(Particles& P, NeighborList& nl, const ContactTable& t, double d
   threads = std::max(1, std::min(threads, n));
   tb.spill.resize(threads);
   if (threads == 1) { // small scenes take many cheap steps: no team, no allocation
+    std::fill(P.force.begin(), P.force.end(), V4{});
+    std::fill(P.torque.begin(), P.torque.end(), V4{});
     tb.spill[0].clear();
     rows(P, nl, t, dt, 0, n, thread_batch(), tb.spill[0]);
     return;
@@ -279,15 +281,16 @@ void pair_forces(Particles& P, NeighborList& nl, const ContactTable& t, double d
   std::vector<int> cut(threads + 1, n);
   cut[0] = 0;
   const long entries = nl.start[n];
-  for (int q = 1, i = 0; q < threads; ++q) {
-    const long target = entries * q / threads;
-    while (i < n && nl.start[i] < target)
-      ++i;
-    cut[q] = i;
-  }
+  for (int q = 1; q < threads; ++q)
+    cut[q] = static_cast<int>(std::lower_bound(nl.start.begin() + cut[q - 1], nl.start.begin() + n,
+                                               entries * q / threads) - nl.start.begin());
 #pragma omp parallel num_threads(threads)
   {
     const int q = omp_get_thread_num();
+    // A thread writes only its own block's loads (a half list's j is past i; j beyond the block
+    // is spilled), so it clears them itself: no team of its own for the zeroing.
+    std::fill(P.force.begin() + cut[q], P.force.begin() + cut[q + 1], V4{});
+    std::fill(P.torque.begin() + cut[q], P.torque.begin() + cut[q + 1], V4{});
     auto& mine = tb.spill[q];
     mine.clear();
     rows(P, nl, t, dt, cut[q], cut[q + 1], thread_batch(), mine);

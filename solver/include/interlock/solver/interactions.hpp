@@ -25,7 +25,8 @@ struct ContactTable {
   }
 };
 
-// Adds contact forces and torques to p.force / p.torque (pair_forces.cpp). Threads own blocks
+// Sets p.force / p.torque to the spheres' contact loads (pair_forces.cpp; the other loops then
+// add theirs). Threads own blocks
 // of rows; loads across a block's end are spilled and applied in a fixed order (same result for
 // the same thread count). The bond loop uses per-thread force buffers.
 struct PairSpill {
