@@ -1,5 +1,7 @@
 #include "interlock/solver/contact/parallel_bond.hpp"
 
+#include "interlock/solver/contact/linear.hpp"
+
 #include <algorithm>
 #include <cmath>
 
@@ -7,14 +9,21 @@ namespace interlock::solver::contact {
 namespace {
 constexpr double kPi = 3.14159265358979323846;
 
-// Carries a vector lying in the old contact plane into the plane normal to n, keeping its size.
-V4 keep_in_plane(const V4& v, const V4& n) {
-  const double m0 = norm(v);
-  if (m0 == 0)
-    return V4{};
-  const V4 t = v - dot(v, n) * n;
-  const double m1 = norm(t);
-  return m1 > 0 ? (m0 / m1) * t : V4{};
+// Carries a vector lying in the old bond plane into the plane normal to n, keeping its size.
+inline void keep_in_plane(double nx, double ny, double nz, double& x, double& y, double& z) {
+  const double m0 = std::sqrt(x * x + y * y + z * z);
+  const double a = x * nx + y * ny + z * nz;
+  const double tx = x - a * nx, ty = y - a * ny, tz = z - a * nz;
+  const double m1 = std::sqrt(tx * tx + ty * ty + tz * tz);
+  const bool keep = m0 != 0 && m1 > 0;
+  const double s = m0 / (m1 > 0 ? m1 : 1.0);
+  x = keep ? s * tx : 0.0;
+  y = keep ? s * ty : 0.0;
+  z = keep ? s * tz : 0.0;
+}
+
+inline double softening(double eps, double eps1, double eps2, double l1, double l2, double l3) {
+  return eps <= 0 ? 1.0 : eps <= eps1 ? l1 : eps <= eps2 ? l2 : l3; // compression: initial modulus
 }
 } // namespace
 
@@ -38,43 +47,77 @@ Bond make_bond(std::int32_t a, std::int32_t b, double ra, double rb, double d0, 
 }
 
 double softening(const BondLaw& law, double eps) {
-  if (eps <= 0)
-    return 1.0; // compression: initial modulus
-  return eps <= law.eps1 ? law.l1 : eps <= law.eps2 ? law.l2 : law.l3;
+  return softening(eps, law.eps1, law.eps2, law.l1, law.l2, law.l3);
 }
 
-BondLoads bond_step(Bond& b, const BondKinematics& k, double distance, double dt) {
-  BondLoads out;
-  if (b.broken)
-    return out;
-  // Tangent form: the modulus at the strain reached is applied to this step's increment.
-  const double eps_mid = 0.5 * (b.last_distance + distance) / b.d0 - 1.0;
-  const double lam = softening(b.law, eps_mid);
-  b.last_distance = distance;
-  b.fn += lam * b.kn * b.area * k.vn * dt;
-  b.fs = keep_in_plane(b.fs, k.n);
-  b.fs = b.fs - (b.ks * b.area * dt) * k.vt;
-  const double tw = dot(k.dtheta, k.n);
-  const V4 bend = k.dtheta - tw * k.n;
-  b.mt -= b.ks * b.polar * tw;
-  b.mb = keep_in_plane(b.mb, k.n);
-  b.mb = b.mb - (lam * b.kn * b.inertia) * bend;
-  if (b.law.tau_v > 0) // the Maxwell arm, relaxing exactly over the step
-    b.fv = (b.fv + lam * b.kn * b.area * k.vn * dt) * std::exp(-dt / b.law.tau_v);
-  const double fv = b.fv;
-  const double sigma = std::max(b.fn + fv, 0.0) / b.area + norm(b.mb) * b.rbar / b.inertia;
-  const double tau = norm(b.fs) / b.area + std::abs(b.mt) * b.rbar / b.polar;
-  if (sigma >= b.law.sigma_c || tau >= b.law.tau_c) {
-    b.broken = true;
-    b.fn = b.mt = b.fv = 0;
-    b.fs = b.mb = V4{};
-    return out;
+void bond_batch_law(BondBatch& b, double dt) {
+  const int n = b.n;
+#pragma omp simd
+  for (int q = 0; q < n; ++q) {
+    // Kinematics: unit normal a->b, the contact point's distances from the centres, the
+    // relative velocity of b's contact point, the relative rotation over the step.
+    const double dist = std::sqrt(b.dx[q] * b.dx[q] + b.dy[q] * b.dy[q] + b.dz[q] * b.dz[q]);
+    const double inv = 1.0 / dist;
+    const double nx = inv * b.dx[q], ny = inv * b.dy[q], nz = inv * b.dz[q];
+    const double ca = dist * b.ra[q] / (b.ra[q] + b.rb[q]), cb = dist - ca;
+    const double wax = b.wax[q], way = b.way[q], waz = b.waz[q], wbx = b.wbx[q], wby = b.wby[q], wbz = b.wbz[q];
+    const double vrx = (b.vbx[q] - cb * (wby * nz - wbz * ny)) - (b.vax[q] + ca * (way * nz - waz * ny));
+    const double vry = (b.vby[q] - cb * (wbz * nx - wbx * nz)) - (b.vay[q] + ca * (waz * nx - wax * nz));
+    const double vrz = (b.vbz[q] - cb * (wbx * ny - wby * nx)) - (b.vaz[q] + ca * (wax * ny - way * nx));
+    const double vn = vrx * nx + vry * ny + vrz * nz;
+    const double vtx = vrx - vn * nx, vty = vry - vn * ny, vtz = vrz - vn * nz;
+    const double thx = dt * (wbx - wax), thy = dt * (wby - way), thz = dt * (wbz - waz);
+    // Tangent form: the modulus at the strain reached acts on this step's increment.
+    const double eps_mid = 0.5 * (b.last[q] + dist) / b.d0[q] - 1.0;
+    const double lam = softening(eps_mid, b.eps1[q], b.eps2[q], b.l1[q], b.l2[q], b.l3[q]);
+    b.last[q] = dist;
+    const double inc = lam * b.kn[q] * b.area[q] * vn * dt;
+    const double fn = b.fn[q] + inc;
+    double fsx = b.fsx[q], fsy = b.fsy[q], fsz = b.fsz[q];
+    keep_in_plane(nx, ny, nz, fsx, fsy, fsz);
+    const double cs = b.ks[q] * b.area[q] * dt;
+    fsx = fsx - cs * vtx, fsy = fsy - cs * vty, fsz = fsz - cs * vtz;
+    const double tw = thx * nx + thy * ny + thz * nz;
+    const double mt = b.mt[q] - b.ks[q] * b.polar[q] * tw;
+    double mbx = b.mbx[q], mby = b.mby[q], mbz = b.mbz[q];
+    keep_in_plane(nx, ny, nz, mbx, mby, mbz);
+    const double cm = lam * b.kn[q] * b.inertia[q];
+    mbx = mbx - cm * (thx - tw * nx), mby = mby - cm * (thy - tw * ny), mbz = mbz - cm * (thz - tw * nz);
+    const double fv = b.viscous[q] != 0 ? (b.fv[q] + inc) * b.relax[q] : b.fv[q];
+    const double sigma = std::max(fn + fv, 0.0) / b.area[q] +
+                         std::sqrt(mbx * mbx + mby * mby + mbz * mbz) * b.rbar[q] / b.inertia[q];
+    const double tau = std::sqrt(fsx * fsx + fsy * fsy + fsz * fsz) / b.area[q] +
+                       std::abs(mt) * b.rbar[q] / b.polar[q];
+    const bool broke = sigma >= b.sigma_c[q] || tau >= b.tau_c[q];
+    b.broke[q] = broke ? 1.0 : 0.0;
+    b.fn[q] = fn, b.mt[q] = mt, b.fv[q] = fv;
+    b.fsx[q] = fsx, b.fsy[q] = fsy, b.fsz[q] = fsz, b.mbx[q] = mbx, b.mby[q] = mby, b.mbz[q] = mbz;
+    // The bond's loads: force on b, moments on b and a.
+    const double mx = mt * nx + mbx, my = mt * ny + mby, mz = mt * nz + mbz;
+    const double sx = ny * fsz - nz * fsy, sy = nz * fsx - nx * fsz, sz = nx * fsy - ny * fsx;
+    double fbx = fsx - (fn + fv) * nx, fby = fsy - (fn + fv) * ny, fbz = fsz - (fn + fv) * nz;
+    double tbx = mx + (-cb) * sx, tby = my + (-cb) * sy, tbz = mz + (-cb) * sz;
+    double tax = (-1.0) * mx + (-ca) * sx, tay = (-1.0) * my + (-ca) * sy, taz = (-1.0) * mz + (-ca) * sz;
+    // The linear contact beside the bond, from the reference distance d0 (history cleared apart).
+    const double ov = b.d0[q] - dist;
+    const bool touch = ov > 0;
+    const double im = b.im[q];
+    const double meff = (im > 0 ? 1.0 : 0.0) / (im > 0 ? im : 1.0);
+    const double fc = normal_force(b.ckn[q], b.cgn[q], ov, vn, meff);
+    const double spin = 0.5 * ((wax * nx + way * ny + waz * nz) + (wbx * nx + wby * ny + wbz * nz));
+    double cfx = b.cfx[q], cfy = b.cfy[q], cfz = b.cfz[q];
+    tangential_update(nx, ny, nz, vtx, vty, vtz, spin * dt, b.cks[q] * dt, b.cmu[q] * (fc > 0 ? fc : 0), cfx,
+                      cfy, cfz);
+    const double ux = ny * cfz - nz * cfy, uy = nz * cfx - nx * cfz, uz = nx * cfy - ny * cfx;
+    fbx = touch ? fbx + (fc * nx + cfx) : fbx;
+    fby = touch ? fby + (fc * ny + cfy) : fby;
+    fbz = touch ? fbz + (fc * nz + cfz) : fbz;
+    tbx = touch ? tbx + (-cb) * ux : tbx, tby = touch ? tby + (-cb) * uy : tby, tbz = touch ? tbz + (-cb) * uz : tbz;
+    tax = touch ? tax + (-ca) * ux : tax, tay = touch ? tay + (-ca) * uy : tay, taz = touch ? taz + (-ca) * uz : taz;
+    b.cfx[q] = touch ? cfx : 0.0, b.cfy[q] = touch ? cfy : 0.0, b.cfz[q] = touch ? cfz : 0.0;
+    b.fbx[q] = fbx, b.fby[q] = fby, b.fbz[q] = fbz;
+    b.tbx[q] = tbx, b.tby[q] = tby, b.tbz[q] = tbz, b.tax[q] = tax, b.tay[q] = tay, b.taz[q] = taz;
   }
-  out.fb = b.fs - (b.fn + fv) * k.n;
-  const V4 m = b.mt * k.n + b.mb;
-  out.tb = m + (-k.cb) * cross(k.n, b.fs);
-  out.ta = (-1.0) * m + (-k.ca) * cross(k.n, b.fs);
-  return out;
 }
 
 } // namespace interlock::solver::contact

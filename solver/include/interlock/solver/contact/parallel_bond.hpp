@@ -45,20 +45,39 @@ Bond make_bond(std::int32_t a, std::int32_t b, double ra, double rb, double d0, 
 // Softening factor lambda(eps) of the normal modulus (tension only).
 double softening(const BondLaw& law, double eps);
 
-struct BondKinematics {
-  V4 n;           // unit, from a to b
-  double ca, cb;  // distances from the centres to the bond's contact point
-  V4 vt;          // tangential relative velocity of b's contact point
-  double vn;      // normal relative velocity (positive separating)
-  V4 dtheta;      // (omega_b - omega_a) dt
+// A batch of intact bonds as arrays (the pair loop's layout, interactions: bond_forces): the
+// kinematics and the state in, the state and the loads out. The bond law runs over the arrays
+// without branches, so the compiler vectorises it.
+constexpr int kBondBatch = 32;
+struct BondBatch {
+  int n = 0;
+  std::int32_t k[kBondBatch], i[kBondBatch], j[kBondBatch];
+  // In: centre distance vector a->b, radii, velocities and spins of a and b.
+  alignas(64) double dx[kBondBatch], dy[kBondBatch], dz[kBondBatch], ra[kBondBatch], rb[kBondBatch];
+  alignas(64) double vax[kBondBatch], vay[kBondBatch], vaz[kBondBatch], vbx[kBondBatch], vby[kBondBatch],
+      vbz[kBondBatch];
+  alignas(64) double wax[kBondBatch], way[kBondBatch], waz[kBondBatch], wbx[kBondBatch], wby[kBondBatch],
+      wbz[kBondBatch];
+  // The bond's constants (with the law's table; viscous 1 with a Maxwell arm, relax its factor
+  // exp(-dt / tau_v) over the step) and the linear contact's beside it.
+  alignas(64) double d0[kBondBatch], kn[kBondBatch], ks[kBondBatch], area[kBondBatch], inertia[kBondBatch],
+      polar[kBondBatch], rbar[kBondBatch], eps1[kBondBatch], eps2[kBondBatch], l1[kBondBatch], l2[kBondBatch],
+      l3[kBondBatch], viscous[kBondBatch], relax[kBondBatch], sigma_c[kBondBatch], tau_c[kBondBatch];
+  alignas(64) double ckn[kBondBatch], cks[kBondBatch], cgn[kBondBatch], cmu[kBondBatch], im[kBondBatch];
+  // State, in and out.
+  alignas(64) double last[kBondBatch], fn[kBondBatch], mt[kBondBatch], fv[kBondBatch];
+  alignas(64) double fsx[kBondBatch], fsy[kBondBatch], fsz[kBondBatch], mbx[kBondBatch], mby[kBondBatch],
+      mbz[kBondBatch], cfx[kBondBatch], cfy[kBondBatch], cfz[kBondBatch];
+  // Out: broken (1) in this step, force on b (a gets its opposite), torques on b and a.
+  alignas(64) double broke[kBondBatch];
+  alignas(64) double fbx[kBondBatch], fby[kBondBatch], fbz[kBondBatch], tbx[kBondBatch], tby[kBondBatch],
+      tbz[kBondBatch], tax[kBondBatch], tay[kBondBatch], taz[kBondBatch];
 };
 
-struct BondLoads {
-  V4 fb, tb, ta; // force on b (a gets -fb), torques on b and a
-};
-
-// One step of the bond law; returns the loads and updates the stored forces. Breaks the bond
-// (returning no load) when a strength is exceeded.
-BondLoads bond_step(Bond& b, const BondKinematics& k, double distance, double dt);
+// One step of the bond law over the batch (PHYSICS.md "Linear parallel bond"): normal force,
+// shear force, twisting and bending moments carried into the new bond plane and incremented;
+// strengths checked (a broken bond gives no load and its state is cleared by the caller); the
+// linear contact acting beside the bond from the reference distance d0 when closer than d0.
+void bond_batch_law(BondBatch& b, double dt);
 
 } // namespace interlock::solver::contact

@@ -1,0 +1,134 @@
+// Parallel bonds over the bond list, in batches like the pair loop (pair_forces.cpp): the intact
+// bonds' kinematics, constants and state are gathered into arrays, the bond law runs over them
+// (contact::bond_batch_law, vectorised), and the state and loads are written back in bond order.
+#include "interlock/solver/interactions.hpp"
+
+#include <algorithm>
+#include <omp.h>
+
+namespace interlock::solver {
+namespace {
+
+using contact::BondBatch;
+
+// Bond k into the batch (an intact one).
+void gather(const Particles& P, const contact::Bond& bd, long k, const ContactTable& t, double dt, BondBatch& b) {
+  const int q = b.n++;
+  const int i = P.index_of[bd.a], j = P.index_of[bd.b];
+  b.k[q] = static_cast<std::int32_t>(k), b.i[q] = i, b.j[q] = j;
+  const V4 &pi = P.pos[i], &pj = P.pos[j], &vi = P.vel[i], &vj = P.vel[j], &wi = P.omega[i], &wj = P.omega[j];
+  b.dx[q] = pj.x - pi.x, b.dy[q] = pj.y - pi.y, b.dz[q] = pj.z - pi.z, b.ra[q] = pi.w, b.rb[q] = pj.w;
+  b.vax[q] = vi.x, b.vay[q] = vi.y, b.vaz[q] = vi.z, b.vbx[q] = vj.x, b.vby[q] = vj.y, b.vbz[q] = vj.z;
+  b.wax[q] = wi.x, b.way[q] = wi.y, b.waz[q] = wi.z, b.wbx[q] = wj.x, b.wby[q] = wj.y, b.wbz[q] = wj.z;
+  const auto& law = bd.law;
+  b.d0[q] = bd.d0, b.kn[q] = bd.kn, b.ks[q] = bd.ks, b.area[q] = bd.area, b.inertia[q] = bd.inertia;
+  b.polar[q] = bd.polar, b.rbar[q] = bd.rbar;
+  b.eps1[q] = law.eps1, b.eps2[q] = law.eps2, b.l1[q] = law.l1, b.l2[q] = law.l2, b.l3[q] = law.l3;
+  b.viscous[q] = law.tau_v > 0 ? 1.0 : 0.0;
+  b.relax[q] = law.tau_v > 0 ? std::exp(-dt / law.tau_v) : 1.0;
+  b.sigma_c[q] = law.sigma_c, b.tau_c[q] = law.tau_c;
+  const auto& prm = t.get(P.material[i], P.material[j]);
+  const auto s = contact::stiffness(prm, std::min(pi.w, pj.w), pi.w + pj.w);
+  b.ckn[q] = s.kn, b.cks[q] = s.ks, b.cgn[q] = prm.gamma_n, b.cmu[q] = prm.mu;
+  b.im[q] = P.inv_mass_c[i] + P.inv_mass_c[j];
+  b.last[q] = bd.last_distance, b.fn[q] = bd.fn, b.mt[q] = bd.mt, b.fv[q] = bd.fv;
+  b.fsx[q] = bd.fs.x, b.fsy[q] = bd.fs.y, b.fsz[q] = bd.fs.z;
+  b.mbx[q] = bd.mb.x, b.mby[q] = bd.mb.y, b.mbz[q] = bd.mb.z;
+  b.cfx[q] = bd.contact_fs.x, b.cfy[q] = bd.contact_fs.y, b.cfz[q] = bd.contact_fs.z;
+}
+
+// The batch's state back into the bonds and its loads into `force` / `torque` (the state's or
+// a thread's buffers); returns how many bonds broke. A broken bond keeps no force or moment.
+int scatter(std::vector<contact::Bond>& bonds, BondBatch& b, std::vector<V4>& force, std::vector<V4>& torque) {
+  int broke = 0;
+  for (int q = 0; q < b.n; ++q) {
+    auto& bd = bonds[b.k[q]];
+    bd.last_distance = b.last[q];
+    if (b.broke[q] != 0) {
+      bd.broken = true;
+      bd.fn = bd.mt = bd.fv = 0;
+      bd.fs = bd.mb = V4{};
+      ++broke;
+      continue;
+    }
+    bd.fn = b.fn[q], bd.mt = b.mt[q], bd.fv = b.fv[q];
+    bd.fs.x = b.fsx[q], bd.fs.y = b.fsy[q], bd.fs.z = b.fsz[q];
+    bd.mb.x = b.mbx[q], bd.mb.y = b.mby[q], bd.mb.z = b.mbz[q];
+    bd.contact_fs.x = b.cfx[q], bd.contact_fs.y = b.cfy[q], bd.contact_fs.z = b.cfz[q];
+    const V4 fb{b.fbx[q], b.fby[q], b.fbz[q], 0};
+    const int i = b.i[q], j = b.j[q];
+    add(force[j], fb);
+    sub(force[i], fb);
+    add(torque[j], V4{b.tbx[q], b.tby[q], b.tbz[q], 0});
+    add(torque[i], V4{b.tax[q], b.tay[q], b.taz[q], 0});
+  }
+  b.n = 0;
+  return broke;
+}
+
+// Bonds [lo, hi) through the batch.
+int bond_range(const Particles& P, std::vector<contact::Bond>& bonds, long lo, long hi, const ContactTable& t,
+               double dt, BondBatch& b, std::vector<V4>& force, std::vector<V4>& torque) {
+  int broke = 0;
+  for (long k = lo; k < hi; ++k) {
+    if (bonds[k].broken)
+      continue;
+    gather(P, bonds[k], k, t, dt, b);
+    if (b.n == contact::kBondBatch) {
+      contact::bond_batch_law(b, dt);
+      broke += scatter(bonds, b, force, torque);
+    }
+  }
+  if (b.n > 0) {
+    contact::bond_batch_law(b, dt);
+    broke += scatter(bonds, b, force, torque);
+  }
+  return broke;
+}
+
+// Each thread's batch scratch, kept between steps.
+BondBatch& thread_batch() {
+  static thread_local BondBatch batch;
+  return batch;
+}
+
+} // namespace
+
+int bond_forces(Particles& P, std::vector<contact::Bond>& bonds, const ContactTable& t, double dt,
+                int threads, ThreadBuffers& buf) {
+  const long nb = static_cast<long>(bonds.size());
+  if (threads <= 1)
+    return bond_range(P, bonds, 0, nb, t, dt, thread_batch(), P.force, P.torque);
+  // Threads take contiguous ranges of bonds into their own force buffers, summed per sphere in
+  // thread order afterwards (same result for the same thread count).
+  const int n = static_cast<int>(P.size());
+  buf.force.resize(threads);
+  buf.torque.resize(threads);
+  int broke = 0;
+#pragma omp parallel num_threads(threads) reduction(+ : broke)
+  {
+    const int tid = omp_get_thread_num();
+    auto& fb = buf.force[tid];
+    auto& tb = buf.torque[tid];
+    if (fb.size() != static_cast<size_t>(n)) {
+      fb.assign(n, V4{});
+      tb.assign(n, V4{});
+    }
+    // Thread tid's range: nb / threads bonds, one more for the first nb % threads threads.
+    const long per = nb / threads, extra = nb % threads;
+    const long lo = tid * per + std::min<long>(tid, extra), hi = lo + per + (tid < extra ? 1 : 0);
+    broke += bond_range(P, bonds, lo, hi, t, dt, thread_batch(), fb, tb);
+#pragma omp barrier
+#pragma omp for schedule(static)
+    for (int i = 0; i < n; ++i)
+      for (int q = 0; q < threads; ++q) {
+        add(P.force[i], buf.force[q][i]);
+        add(P.torque[i], buf.torque[q][i]);
+        buf.force[q][i] = V4{};
+        buf.torque[q][i] = V4{};
+      }
+  }
+  return broke;
+}
+
+} // namespace interlock::solver
