@@ -71,6 +71,11 @@ int bond_range(const Particles& P, std::vector<contact::Bond>& bonds, long lo, l
                double dt, BondBatch& b, std::vector<V4>& force, std::vector<V4>& torque) {
   int broke = 0;
   for (long k = lo; k < hi; ++k) {
+    if (k + 4 < hi) { // a bond is five cache lines: on their way a few bonds ahead
+      const char* ahead = reinterpret_cast<const char*>(&bonds[k + 4]);
+      for (size_t o = 0; o < sizeof(contact::Bond); o += 64)
+        __builtin_prefetch(ahead + o);
+    }
     if (bonds[k].broken)
       continue;
     gather(P, bonds[k], k, t, dt, b);
