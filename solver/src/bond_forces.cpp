@@ -4,6 +4,7 @@
 #include "interlock/solver/interactions.hpp"
 
 #include <algorithm>
+#include <cmath>
 #include <omp.h>
 
 namespace interlock::solver {
