@@ -107,13 +107,14 @@ void Engine::step() {
     const V4 d = w.point - w.point0;
     walls_moved |= dot(d, d) > 0.25 * nl.skin * nl.skin;
   }
-  if (walls_moved || nl.stale(p, threads) || bonds_seen_ != bonds.size())
+  if (walls_moved || nl.stale(p, ranges_) || bonds_seen_ != bonds.size())
     rebuild();
+  nl.balance(threads, ranges_);
   for (auto& w : walls) {
     w.force = V4{};
     w.kn_sum = 0;
   }
-  pair_forces(p, nl, table, dt, threads, buffers); // sets the loads; bonds and walls add theirs
+  pair_forces(p, nl, table, dt, ranges_, buffers); // sets the loads; bonds and walls add theirs
   if (!bonds.empty()) {
     const int broke = bond_forces(p, bonds, table, dt, threads, buffers);
     if (broke > 0) {
@@ -122,8 +123,8 @@ void Engine::step() {
       rebuild(); // the broken pairs become ordinary contacts
     }
   }
-  wall_forces(p, walls, table, dt, threads);
-  integrate_spheres(p, gravity, dt, alpha, threads);
+  wall_forces(p, walls, table, dt, ranges_, buffers);
+  integrate_spheres(p, gravity, dt, alpha, ranges_);
   if (!clumps.empty())
     integrate_clumps(p, clumps, clump_order_, gravity, dt, alpha, threads);
   for (auto& w : walls) {

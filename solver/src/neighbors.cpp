@@ -58,21 +58,40 @@ std::uint64_t pair_key(std::int32_t a, std::int32_t b) {
 
 } // namespace
 
-bool NeighborList::stale(const Particles& p, int threads) const {
+bool NeighborList::stale(const Particles& p, const ThreadRanges& r) const {
   if (pos0_.size() != p.size())
     return true;
   const double lim = 0.25 * skin * skin;
-  const long n = static_cast<long>(p.size());
+  const int n = static_cast<int>(p.size());
   int moved = 0;
-#pragma omp parallel for num_threads(threads) reduction(| : moved) schedule(static)
-  for (long i = 0; i < n; ++i) {
-    const V4 d = p.pos[i] - pos0_[i];
-    moved |= dot(d, d) > lim;
-  }
+  on_ranges(r, n, [&](int, int lo, int hi) {
+    int mine = 0;
+    for (int i = lo; i < hi; ++i) {
+      const V4 d = p.pos[i] - pos0_[i];
+      mine |= dot(d, d) > lim;
+    }
+    if (mine) {
+#pragma omp atomic write
+      moved = 1;
+    }
+  });
   return moved != 0;
 }
 
-void NeighborList::build(const Particles& p, const std::function<bool(int, int)>& excluded, int threads) {
+void NeighborList::balance(int threads, ThreadRanges& r) const {
+  const int n = start.empty() ? 0 : static_cast<int>(start.size()) - 1;
+  threads = std::max(1, std::min(threads, n));
+  r.cut.assign(threads + 1, n);
+  r.cut[0] = 0;
+  const long entries = n > 0 ? start[n] : 0;
+  for (int q = 1; q < threads; ++q)
+    r.cut[q] = static_cast<int>(
+        std::lower_bound(start.begin() + r.cut[q - 1], start.begin() + n, entries * q / threads) -
+        start.begin());
+}
+
+void NeighborList::build(const Particles& p, const std::function<bool(int, int)>& excluded,
+                         int threads) {
   const size_t n = p.size();
   // Histories of pairs in contact, by stable ids (spheres may have been re-sorted).
   size_t live = 0;
@@ -83,7 +102,8 @@ void NeighborList::build(const Particles& p, const std::function<bool(int, int)>
     for (size_t i = 0; i < n; ++i)
       for (std::int32_t k = start[i]; k < start[i + 1]; ++k)
         if (fs[k].w != 0)
-          old.put(pair_key(old_id_[i], old_id_[j[k]]), fs[k], k < static_cast<std::int32_t>(mr.size()) ? mr[k] : V4{});
+          old.put(pair_key(old_id_[i], old_id_[j[k]]), fs[k],
+                  k < static_cast<std::int32_t>(mr.size()) ? mr[k] : V4{});
 
   double rmax = 0;
   double lo[3] = {1e300, 1e300, 1e300}, hi[3] = {-1e300, -1e300, -1e300};
@@ -95,8 +115,9 @@ void NeighborList::build(const Particles& p, const std::function<bool(int, int)>
   }
   for (int k = 0; k < 3; ++k)
     if (!std::isfinite(lo[k]) || !std::isfinite(hi[k]))
-      fail("solver", "the run diverged: a sphere's position is not finite (step too long for the stiffest "
-                     "contact or bond: lower [run] dt_safety or set a smaller dt)");
+      fail("solver",
+           "the run diverged: a sphere's position is not finite (step too long for the stiffest "
+           "contact or bond: lower [run] dt_safety or set a smaller dt)");
   // Cells at least the interaction range; larger (still correct, only slower) when the spheres
   // are spread so thinly that the grid would dwarf their number.
   double cell = 2 * rmax + skin;

@@ -263,12 +263,12 @@ PairBatch& thread_batch() {
 
 } // namespace
 
-void pair_forces(Particles& P, NeighborList& nl, const ContactTable& t, double dt, int threads,
-                 ThreadBuffers& tb) {
+void pair_forces(Particles& P, NeighborList& nl, const ContactTable& t, double dt,
+                 const ThreadRanges& r, ThreadBuffers& tb) {
   const int n = static_cast<int>(P.size());
   if (n == 0)
     return;
-  threads = std::max(1, std::min(threads, n));
+  const int threads = r.size() == n ? r.threads() : 1;
   tb.spill.resize(threads);
   if (threads == 1) { // small scenes take many cheap steps: no team, no allocation
     std::fill(P.force.begin(), P.force.end(), V4{});
@@ -277,13 +277,7 @@ void pair_forces(Particles& P, NeighborList& nl, const ContactTable& t, double d
     rows(P, nl, t, dt, 0, n, thread_batch(), tb.spill[0]);
     return;
   }
-  // Blocks of rows with about equal numbers of entries.
-  std::vector<int> cut(threads + 1, n);
-  cut[0] = 0;
-  const long entries = nl.start[n];
-  for (int q = 1; q < threads; ++q)
-    cut[q] = static_cast<int>(std::lower_bound(nl.start.begin() + cut[q - 1], nl.start.begin() + n,
-                                               entries * q / threads) - nl.start.begin());
+  const auto& cut = r.cut;
 #pragma omp parallel num_threads(threads)
   {
     const int q = omp_get_thread_num();

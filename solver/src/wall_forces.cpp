@@ -8,7 +8,6 @@
 #include "interlock/solver/contact/rolling.hpp"
 
 #include <algorithm>
-#include <omp.h>
 
 namespace interlock::solver {
 namespace {
@@ -31,7 +30,8 @@ struct WallBatch {
   alignas(64) double vx[kBatch], vy[kBatch], vz[kBatch], wx[kBatch], wy[kBatch], wz[kBatch];
   alignas(64) double im[kBatch], kn[kBatch], ks[kBatch], gn[kBatch], mu[kBatch];
   alignas(64) double fsx[kBatch], fsy[kBatch], fsz[kBatch];
-  alignas(64) double fx[kBatch], fy[kBatch], fz[kBatch], tx[kBatch], ty[kBatch], tz[kBatch], fn[kBatch];
+  alignas(64) double fx[kBatch], fy[kBatch], fz[kBatch], tx[kBatch], ty[kBatch], tz[kBatch],
+      fn[kBatch];
 };
 
 // The linear contact over the batch (PHYSICS.md "Linear contact"), the wall at rest in its own
@@ -58,12 +58,15 @@ void batch_law(WallBatch& b, double dt) {
     b.fx[q] = fn * nx + sx, b.fy[q] = fn * ny + sy, b.fz[q] = fn * nz + sz;
     b.fn[q] = fn;
     // -a n x fs: the shear force's moment about the centre.
-    b.tx[q] = -a * (ny * sz - nz * sy), b.ty[q] = -a * (nz * sx - nx * sz), b.tz[q] = -a * (nx * sy - ny * sx);
+    b.tx[q] = -a * (ny * sz - nz * sy), b.ty[q] = -a * (nz * sx - nx * sz),
+    b.tz[q] = -a * (nx * sy - ny * sx);
   }
 }
 
-// The batch's loads into the spheres, histories into the wall, reaction into `sum`.
-void scatter(Particles& P, Wall& w, WallBatch& b, double dt, WallPartial& sum) {
+// The batch's loads into the spheres and histories into the wall; the reaction and stiffness
+// into `sum`, or, with `load`, each candidate's into load[c] (x, y, z: force on the sphere; w:
+// stiffness) for the caller to sum in candidate order.
+void scatter(Particles& P, Wall& w, WallBatch& b, double dt, WallPartial& sum, V4* load) {
   for (int q = 0; q < b.n; ++q) {
     const int c = b.c[q], i = w.cand[c];
     w.fs[c] = V4{b.fsx[q], b.fsy[q], b.fsz[q], 1};
@@ -72,8 +75,13 @@ void scatter(Particles& P, Wall& w, WallBatch& b, double dt, WallPartial& sum) {
     add(P.torque[i], V4{b.tx[q], b.ty[q], b.tz[q], 0});
     if (b.prm[q]->rolling == 1) {
       const V4 n{b.nx[q], b.ny[q], b.nz[q], 0};
-      contact::rolling_moment(b.prm[q]->mu_r, b.kn[q], b.r[q], n, dt * P.omega[i], b.fn[q], w.mr[c]);
+      contact::rolling_moment(b.prm[q]->mu_r, b.kn[q], b.r[q], n, dt * P.omega[i], b.fn[q],
+                              w.mr[c]);
       add(P.torque[i], w.mr[c]);
+    }
+    if (load) {
+      load[c] = V4{f.x, f.y, f.z, b.kn[q]};
+      continue;
     }
     sum.kn += b.kn[q];
     sub(sum.force, f);
@@ -82,9 +90,9 @@ void scatter(Particles& P, Wall& w, WallBatch& b, double dt, WallPartial& sum) {
 }
 
 // Candidates [c0, c1) of wall w: the touching ones through the batch; the others lose their
-// history.
+// history (and load nothing).
 void wall_range(Particles& P, Wall& w, long c0, long c1, const ContactTable& t, double dt,
-                WallBatch& b, WallPartial& sum) {
+                WallBatch& b, WallPartial& sum, V4* load) {
   for (long c = c0; c < c1; ++c) {
     const int i = w.cand[c];
     const V4& x = P.pos[i];
@@ -93,6 +101,8 @@ void wall_range(Particles& P, Wall& w, long c0, long c1, const ContactTable& t, 
     if (!w.touch(x, n, ov)) {
       w.fs[c] = V4{};
       w.mr[c] = V4{};
+      if (load)
+        load[c] = V4{};
       continue;
     }
     const int q = b.n++;
@@ -105,16 +115,17 @@ void wall_range(Particles& P, Wall& w, long c0, long c1, const ContactTable& t, 
     b.prm[q] = &prm;
     b.nx[q] = n.x, b.ny[q] = n.y, b.nz[q] = n.z, b.ov[q] = ov, b.r[q] = x.w;
     b.vx[q] = v.x, b.vy[q] = v.y, b.vz[q] = v.z, b.wx[q] = om.x, b.wy[q] = om.y, b.wz[q] = om.z;
-    b.im[q] = P.inv_mass_c[i], b.kn[q] = k.kn, b.ks[q] = k.ks, b.gn[q] = prm.gamma_n, b.mu[q] = prm.mu;
+    b.im[q] = P.inv_mass_c[i], b.kn[q] = k.kn, b.ks[q] = k.ks, b.gn[q] = prm.gamma_n,
+    b.mu[q] = prm.mu;
     b.fsx[q] = h.x, b.fsy[q] = h.y, b.fsz[q] = h.z;
     if (b.n == kBatch) {
       batch_law(b, dt);
-      scatter(P, w, b, dt, sum);
+      scatter(P, w, b, dt, sum, load);
     }
   }
   if (b.n > 0) {
     batch_law(b, dt);
-    scatter(P, w, b, dt, sum);
+    scatter(P, w, b, dt, sum, load);
   }
 }
 
@@ -126,64 +137,48 @@ WallBatch& thread_batch() {
 
 } // namespace
 
-void wall_forces(Particles& P, std::vector<Wall>& walls, const ContactTable& t, double dt, int threads) {
+void wall_forces(Particles& P, std::vector<Wall>& walls, const ContactTable& t, double dt,
+                 const ThreadRanges& r, ThreadBuffers& tb) {
   long total = 0;
   for (const auto& w : walls)
     total += static_cast<long>(w.cand.size());
-  if (threads <= 1 || total <= 1024) {
+  const int n = static_cast<int>(P.size());
+  if (r.threads() <= 1 || r.size() != n || total <= 1024) {
     for (auto& w : walls) {
       WallPartial sum;
-      wall_range(P, w, 0, static_cast<long>(w.cand.size()), t, dt, thread_batch(), sum);
+      wall_range(P, w, 0, static_cast<long>(w.cand.size()), t, dt, thread_batch(), sum, nullptr);
       add(w.force, sum.force);
       w.kn_sum += sum.kn;
     }
     return;
   }
-  // Threads own ranges of sphere indices, cut so that each takes about as many candidates over
-  // all walls (a wall's candidates are in index order): thread q takes on every wall the
-  // candidates in its range, so a sphere in a corner, touching two walls, is always loaded by
-  // one thread and the walls need no barrier between them. Each wall's reaction and stiffness
-  // are summed per thread (locally, then stored once: no shared cache lines), then in thread order.
-  auto below = [&](std::int32_t x) {
-    long c = 0;
-    for (const auto& w : walls)
-      c += std::lower_bound(w.cand.begin(), w.cand.end(), x) - w.cand.begin();
-    return c;
-  };
-  std::vector<std::int32_t> cut(threads + 1, static_cast<std::int32_t>(P.size()));
-  cut[0] = 0;
-  for (int q = 1; q < threads; ++q) {
-    const long target = total * q / threads;
-    std::int32_t lo = cut[q - 1], hi = static_cast<std::int32_t>(P.size());
-    while (lo < hi) { // the first index with at least `target` candidates below it
-      const std::int32_t mid = lo + (hi - lo) / 2;
-      if (below(mid) < target)
-        lo = mid + 1;
-      else
-        hi = mid;
-    }
-    cut[q] = lo;
-  }
-  const size_t nw = walls.size();
-  std::vector<WallPartial> part(nw * static_cast<size_t>(threads));
-#pragma omp parallel num_threads(threads)
-  {
-    const int q = omp_get_thread_num();
+  // Thread q takes, on every wall, the candidates in its sphere range (the step's ranges: a
+  // sphere's state stays with one thread; a wall's candidates are in index order), so a sphere
+  // in a corner, touching two walls, is loaded by one thread and the walls need no barrier
+  // between them. The candidates' loads are kept and each wall's reaction is summed after, in
+  // candidate order: the same sums as one thread's, whatever the ranges.
+  tb.wall_load.resize(walls.size());
+  for (size_t wi = 0; wi < walls.size(); ++wi)
+    tb.wall_load[wi].resize(walls[wi].cand.size());
+  on_ranges(r, n, [&](int, int lo, int hi) {
     WallBatch& b = thread_batch();
-    for (size_t wi = 0; wi < nw; ++wi) {
+    for (size_t wi = 0; wi < walls.size(); ++wi) {
       Wall& w = walls[wi];
-      const long c0 = std::lower_bound(w.cand.begin(), w.cand.end(), cut[q]) - w.cand.begin();
-      const long c1 = std::lower_bound(w.cand.begin() + c0, w.cand.end(), cut[q + 1]) - w.cand.begin();
-      WallPartial mine;
-      wall_range(P, w, c0, c1, t, dt, b, mine);
-      part[wi * threads + q] = mine;
+      const long c0 = std::lower_bound(w.cand.begin(), w.cand.end(), lo) - w.cand.begin();
+      const long c1 = std::lower_bound(w.cand.begin() + c0, w.cand.end(), hi) - w.cand.begin();
+      WallPartial unused;
+      wall_range(P, w, c0, c1, t, dt, b, unused, tb.wall_load[wi].data());
     }
+  });
+  for (size_t wi = 0; wi < walls.size(); ++wi) {
+    WallPartial sum;
+    for (const V4& l : tb.wall_load[wi]) { // a candidate apart adds zeros: the sums are exact
+      sum.kn += l.w;
+      sub(sum.force, V4{l.x, l.y, l.z, 0});
+    }
+    add(walls[wi].force, sum.force);
+    walls[wi].kn_sum += sum.kn;
   }
-  for (size_t wi = 0; wi < nw; ++wi)
-    for (int q = 0; q < threads; ++q) {
-      add(walls[wi].force, part[wi * threads + q].force);
-      walls[wi].kn_sum += part[wi * threads + q].kn;
-    }
 }
 
 } // namespace interlock::solver

@@ -49,6 +49,7 @@ private:
   std::unordered_set<std::uint64_t> bonded_; // intact bonds, by stable ids
   size_t bonds_seen_ = ~size_t{0};
   std::vector<std::int32_t> clump_order_; // clumps by their members' place in memory (any order is correct)
+  ThreadRanges ranges_; // the step's sphere ranges, one per thread (rows balanced by entries)
   void refresh_bonded();
 };
 

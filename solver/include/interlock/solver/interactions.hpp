@@ -5,6 +5,7 @@
 #include "interlock/solver/contact/parallel_bond.hpp"
 #include "interlock/solver/neighbors.hpp"
 #include "interlock/solver/particles.hpp"
+#include "interlock/solver/ranges.hpp"
 #include "interlock/solver/walls.hpp"
 
 #include <vector>
@@ -26,9 +27,9 @@ struct ContactTable {
 };
 
 // Sets p.force / p.torque to the spheres' contact loads (pair_forces.cpp; the other loops then
-// add theirs). Threads own blocks
-// of rows; loads across a block's end are spilled and applied in a fixed order (same result for
-// the same thread count). The bond loop uses per-thread force buffers.
+// add theirs). Threads own the ranges' blocks of rows; loads across a block's end are spilled
+// and applied in a fixed order (same result for the same ranges). The bond loop uses per-thread
+// force buffers.
 struct PairSpill {
   std::int32_t i;
   V4 f, t;
@@ -36,9 +37,10 @@ struct PairSpill {
 struct ThreadBuffers {
   std::vector<std::vector<V4>> force, torque; // per thread, kept between steps
   std::vector<std::vector<PairSpill>> spill;  // per thread
+  std::vector<std::vector<V4>> wall_load;     // per wall, per candidate
 };
-void pair_forces(Particles& p, NeighborList& nl, const ContactTable& t, double dt, int threads,
-                 ThreadBuffers& buffers);
+void pair_forces(Particles& p, NeighborList& nl, const ContactTable& t, double dt,
+                 const ThreadRanges& ranges, ThreadBuffers& buffers);
 
 // Parallel bonds, and the linear contact acting beside each intact bond, measured from the
 // distance at formation (PFC's reference gap: an assembly is stress-free when bonded).
@@ -58,7 +60,9 @@ ContactSnapshot contact_snapshot(const Particles& p, const NeighborList& nl,
                                  const std::vector<Wall>& walls, const ContactTable& t);
 
 void build_wall_candidates(const Particles& p, std::vector<Wall>& walls, double skin);
-// Adds the walls' contact forces to the spheres, and their reactions to Wall::force.
-void wall_forces(Particles& p, std::vector<Wall>& walls, const ContactTable& t, double dt, int threads = 1);
+// Adds the walls' contact forces to the spheres, and their reactions to Wall::force (summed in
+// candidate order: the same for any ranges).
+void wall_forces(Particles& p, std::vector<Wall>& walls, const ContactTable& t, double dt,
+                 const ThreadRanges& ranges, ThreadBuffers& buffers);
 
 } // namespace interlock::solver

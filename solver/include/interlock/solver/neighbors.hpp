@@ -2,6 +2,7 @@
 // Verlet neighbour list (half list, CSR) built on a cell grid, with the shear history of each
 // pair stored beside it and carried over rebuilds by the spheres' stable ids.
 #include "interlock/solver/particles.hpp"
+#include "interlock/solver/ranges.hpp"
 
 #include <cstdint>
 #include <functional>
@@ -18,8 +19,11 @@ public:
   double skin = 1e-3;
   int builds = 0;
 
-  // Rebuild when any sphere moved more than half the skin since the last build.
-  bool stale(const Particles& p, int threads = 1) const;
+  // Rebuild when any sphere moved more than half the skin since the last build (each thread
+  // checks its range; one range when `r` does not cover the spheres).
+  bool stale(const Particles& p, const ThreadRanges& r) const;
+  // Ranges of rows with about equal numbers of entries, one per thread.
+  void balance(int threads, ThreadRanges& r) const;
   // `excluded(i, j)`: pairs never in contact here (same clump, bonded); called from `threads`
   // threads at once, so it must only read. The list is the same for any thread count.
   void build(const Particles& p, const std::function<bool(int, int)>& excluded, int threads = 1);
