@@ -114,7 +114,7 @@ void Engine::step() {
     w.force = V4{};
     w.kn_sum = 0;
   }
-  pair_forces(p, nl, table, dt, ranges_, buffers); // sets the loads; bonds and walls add theirs
+  pair_forces(p, nl, table, dt, ranges_); // sets the loads; bonds and walls add theirs
   if (!bonds.empty()) {
     const int broke = bond_forces(p, bonds, table, dt, threads, buffers);
     if (broke > 0) {

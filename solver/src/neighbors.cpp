@@ -81,13 +81,29 @@ bool NeighborList::stale(const Particles& p, const ThreadRanges& r) const {
 void NeighborList::balance(int threads, ThreadRanges& r) const {
   const int n = start.empty() ? 0 : static_cast<int>(start.size()) - 1;
   threads = std::max(1, std::min(threads, n));
-  r.cut.assign(threads + 1, n);
+  const size_t nt = static_cast<size_t>(threads);
+  if (r.rate.size() != nt)
+    r.rate.assign(nt, 0.0);
+  if (r.busy.size() == nt && r.work.size() == nt)
+    for (size_t q = 0; q < nt; ++q)
+      if (r.busy[q] > 0 && r.work[q] > 0) {
+        const double now = r.work[q] / r.busy[q];
+        r.rate[q] = r.rate[q] > 0 ? 0.95 * r.rate[q] + 0.05 * now : now;
+      }
+  double total = 0;
+  for (double x : r.rate)
+    total += x;
+  const bool known = std::all_of(r.rate.begin(), r.rate.end(), [](double x) { return x > 0; });
+  r.cut.assign(nt + 1, n);
   r.cut[0] = 0;
-  const long entries = n > 0 ? start[n] : 0;
-  for (int q = 1; q < threads; ++q)
-    r.cut[q] = static_cast<int>(
-        std::lower_bound(start.begin() + r.cut[q - 1], start.begin() + n, entries * q / threads) -
-        start.begin());
+  const double entries = n > 0 ? start[n] : 0;
+  double share = 0;
+  for (size_t q = 1; q < nt; ++q) {
+    share += known ? r.rate[q - 1] / total : 1.0 / static_cast<double>(nt);
+    const auto target = static_cast<std::int32_t>(entries * share);
+    r.cut[q] = static_cast<int>(std::lower_bound(start.begin() + r.cut[q - 1], start.begin() + n, target) -
+                                start.begin());
+  }
 }
 
 void NeighborList::build(const Particles& p, const std::function<bool(int, int)>& excluded,
@@ -214,6 +230,7 @@ void NeighborList::build(const Particles& p, const std::function<bool(int, int)>
       mr.insert(mr.end(), b.mr.begin(), b.mr.end());
     }
   }
+  reach.clear();
   pos0_ = p.pos;
   old_id_ = p.id;
   ++builds;

@@ -1,16 +1,18 @@
 // Sphere-sphere contact forces over the half neighbour list, in batches: the rows are scanned for
 // touching pairs, a batch of them is gathered into arrays, the contact law runs over the arrays
 // (the compiler vectorises it: no branches, contact/linear.hpp's component forms), and the loads
-// are scattered back. Threads own contiguous blocks of rows (balanced by entries); a pair's loads
-// go straight into the state when both spheres are in the thread's block, else to a short spill
-// list applied afterwards in a fixed order (same result for the same thread count).
+// are scattered back. Threads own contiguous blocks of rows and spheres (the step's ranges); a
+// sphere's loads are summed in the one-thread order whatever the blocks (below), so the result
+// is the same bit for bit for any thread count and any cut between the blocks.
 #include "interlock/solver/interactions.hpp"
 
 #include "interlock/solver/contact/rolling.hpp"
 
 #include <algorithm>
+#include <atomic>
+#include <functional>
 #include <omp.h>
-#if defined(__AVX2__)
+#if defined(__x86_64__)
 #include <immintrin.h>
 #endif
 
@@ -138,10 +140,10 @@ void gather(const Particles& P, const NeighborList& nl, const ContactTable& t, P
   }
 }
 
-// A pair's loads into the state (i's always; j's if below `own_end`, the thread's block, else
-// spilled). With AVX2 as whole vectors (the loads' w are 0, so the state's w stay as they are).
-inline void put(Particles& P, int i, int j, const V4& f, const V4& ti, const V4& tj, int own_end,
-                std::vector<PairSpill>& spill) {
+// A pair's loads into the state: i's always, j's if below `own_end` (the thread's block; a
+// partner beyond it is loaded by its own block's thread). With AVX2 as whole vectors (the loads'
+// w are 0, so the state's w stay as they are).
+inline void put(Particles& P, int i, int j, const V4& f, const V4& ti, const V4& tj, int own_end) {
 #if defined(__AVX2__)
   const __m256d fv = load(f);
   _mm256_store_pd(&P.force[i].x, _mm256_sub_pd(load(P.force[i]), fv));
@@ -149,7 +151,6 @@ inline void put(Particles& P, int i, int j, const V4& f, const V4& ti, const V4&
   if (j < own_end) {
     _mm256_store_pd(&P.force[j].x, _mm256_add_pd(load(P.force[j]), fv));
     _mm256_store_pd(&P.torque[j].x, _mm256_add_pd(load(P.torque[j]), load(tj)));
-    return;
   }
 #else
   sub(P.force[i], f);
@@ -157,17 +158,14 @@ inline void put(Particles& P, int i, int j, const V4& f, const V4& ti, const V4&
   if (j < own_end) {
     add(P.force[j], f);
     add(P.torque[j], tj);
-    return;
   }
 #endif
-  spill.push_back({j, f, tj});
 }
 
 // Loads of the batch into the state and the histories into the list: four pairs at a time
 // where the machine has AVX2 and none of the four rolls (columns turned back into padded
 // vectors), one at a time otherwise.
-void scatter(Particles& P, NeighborList& nl, PairBatch& b, double dt, int own_end,
-             std::vector<PairSpill>& spill) {
+void scatter(Particles& P, NeighborList& nl, PairBatch& b, double dt, int own_end) {
   int q0 = 0;
 #if defined(__AVX2__)
   const __m256d zero = _mm256_setzero_pd(), one = _mm256_set1_pd(1.0);
@@ -186,7 +184,7 @@ void scatter(Particles& P, NeighborList& nl, PairBatch& b, double dt, int own_en
     for (int u = 0; u < 4; ++u) {
       const int k = b.k[q0 + u];
       nl.fs[k] = h[u];
-      put(P, b.i[q0 + u], nl.j[k], f[u], ti[u], tj[u], own_end, spill);
+      put(P, b.i[q0 + u], nl.j[k], f[u], ti[u], tj[u], own_end);
     }
   }
 #endif
@@ -204,25 +202,51 @@ void scatter(Particles& P, NeighborList& nl, PairBatch& b, double dt, int own_en
       add(tj, nl.mr[k]);
       sub(ti, nl.mr[k]);
     }
-    put(P, i, j, f, ti, tj, own_end, spill);
+    put(P, i, j, f, ti, tj, own_end);
+  }
+  b.n = 0;
+}
+
+// The partner's side only (the boundary pass, below): force and torque on j, histories only
+// read (the rolling moment's update on a copy).
+void scatter_partner(Particles& P, const NeighborList& nl, PairBatch& b, double dt) {
+  for (int q = 0; q < b.n; ++q) {
+    const int i = b.i[q], k = b.k[q], j = nl.j[k];
+    const V4 f{b.fx[q], b.fy[q], b.fz[q], 0};
+    V4 tj{b.tjx[q], b.tjy[q], b.tjz[q], 0};
+    const auto& prm = *b.prm[q];
+    if (prm.rolling == 1) {
+      const V4 n{b.nx[q], b.ny[q], b.nz[q], 0};
+      const double rs = b.ri[q] + b.rj[q];
+      V4 m = nl.mr[k];
+      contact::rolling_moment(prm.mu_r, b.kn[q], b.ri[q] * b.rj[q] / rs, n,
+                              dt * (P.omega[j] - P.omega[i]), b.fn[q], m);
+      add(tj, m);
+    }
+    add(P.force[j], f);
+    add(P.torque[j], tj);
   }
   b.n = 0;
 }
 
 // Rows [lo, hi): touching pairs into batches; pairs apart lose their history. Branch-free
 // (whether a pair touches is a coin toss for the predictor): indices are written, then counted.
+// Partners from `own_end` on get no loads here. Before row `wait_row` the histories may be being
+// read by other threads' boundary passes: wait until `ready` says they are done.
 void rows(Particles& P, NeighborList& nl, const ContactTable& t, double dt, int lo, int hi,
-          PairBatch& b, std::vector<PairSpill>& spill) {
+          int own_end, PairBatch& b, int wait_row = -1, const std::function<void()>& ready = {}) {
   int c = 0;
   auto flush = [&] {
     b.n = c;
     gather(P, nl, t, b);
     batch_law(b, dt);
-    scatter(P, nl, b, dt, hi, spill);
+    scatter(P, nl, b, dt, own_end);
     c = 0;
   };
   std::int32_t apart[kBatch];
   for (int i = lo; i < hi; ++i) {
+    if (i == wait_row)
+      ready();
     const V4 pi = P.pos[i];
     const int k0 = nl.start[i], k1 = nl.start[i + 1];
     for (int k = k0; k < k1;) {
@@ -255,6 +279,40 @@ void rows(Particles& P, NeighborList& nl, const ContactTable& t, double dt, int 
     flush();
 }
 
+// The boundary pass of the block [lo, hi): the touching pairs of earlier rows [from, lo) whose
+// partner is in the block, in row order, loading the partner only (their row's thread loads the
+// other side and keeps the histories). A sphere's loads thus come in the one-thread order: the
+// rows before it (these first, then its block's), then its own row.
+void boundary(Particles& P, const NeighborList& nl, const ContactTable& t, double dt, int from,
+              int lo, int hi, PairBatch& b) {
+  int c = 0;
+  auto flush = [&] {
+    b.n = c;
+    gather(P, nl, t, b);
+    batch_law(b, dt);
+    scatter_partner(P, nl, b, dt);
+    c = 0;
+  };
+  for (int i = from; i < lo; ++i) {
+    const V4 pi = P.pos[i];
+    for (int k = nl.start[i]; k < nl.start[i + 1]; ++k) {
+      const int j = nl.j[k];
+      if (j < lo || j >= hi)
+        continue;
+      const V4& pj = P.pos[j];
+      const double dx = pj.x - pi.x, dy = pj.y - pi.y, dz = pj.z - pi.z, rs = pi.w + pj.w;
+      if (dx * dx + dy * dy + dz * dz < rs * rs) {
+        b.i[c] = i;
+        b.k[c] = k;
+        if (++c == kBatch)
+          flush();
+      }
+    }
+  }
+  if (c > 0)
+    flush();
+}
+
 // Each thread's batch scratch (25 KB), kept between steps.
 PairBatch& thread_batch() {
   static thread_local PairBatch batch;
@@ -264,38 +322,72 @@ PairBatch& thread_batch() {
 } // namespace
 
 void pair_forces(Particles& P, NeighborList& nl, const ContactTable& t, double dt,
-                 const ThreadRanges& r, ThreadBuffers& tb) {
+                 ThreadRanges& r) {
   const int n = static_cast<int>(P.size());
   if (n == 0)
     return;
   const int threads = r.size() == n ? r.threads() : 1;
-  tb.spill.resize(threads);
   if (threads == 1) { // small scenes take many cheap steps: no team, no allocation
     std::fill(P.force.begin(), P.force.end(), V4{});
     std::fill(P.torque.begin(), P.torque.end(), V4{});
-    tb.spill[0].clear();
-    rows(P, nl, t, dt, 0, n, thread_batch(), tb.spill[0]);
+    rows(P, nl, t, dt, 0, n, n, thread_batch());
     return;
   }
+  // reach[i]: the last partner of rows 0..i; the rows from the first whose reach gets into a
+  // block are those the block's boundary pass reads.
+  if (nl.reach.size() != static_cast<size_t>(n)) {
+    nl.reach.resize(n);
+    std::int32_t m = -1;
+    for (int i = 0; i < n; ++i) {
+      if (nl.start[i + 1] > nl.start[i])
+        m = std::max(m, nl.j[nl.start[i + 1] - 1]);
+      nl.reach[i] = m;
+    }
+  }
   const auto& cut = r.cut;
-#pragma omp parallel num_threads(threads)
-  {
-    const int q = omp_get_thread_num();
-    // A thread writes only its own block's loads (a half list's j is past i; j beyond the block
-    // is spilled), so it clears them itself: no team of its own for the zeroing.
+  auto first_reaching = [&](int c) {
+    return static_cast<int>(std::lower_bound(nl.reach.begin(), nl.reach.begin() + c, c) - nl.reach.begin());
+  };
+  r.busy.assign(threads, 0.0);
+  r.work.assign(threads, 0.0);
+  // Block q: its loads cleared, then (q > 0) its boundary pass, then its rows.
+  auto open = [&](int q) {
     std::fill(P.force.begin() + cut[q], P.force.begin() + cut[q + 1], V4{});
     std::fill(P.torque.begin() + cut[q], P.torque.begin() + cut[q + 1], V4{});
-    auto& mine = tb.spill[q];
-    mine.clear();
-    rows(P, nl, t, dt, cut[q], cut[q + 1], thread_batch(), mine);
-#pragma omp barrier
-    // Block q takes the spills of the blocks before it, in block order.
-    for (int o = 0; o < q; ++o)
-      for (const auto& s : tb.spill[o])
-        if (s.i >= cut[q] && s.i < cut[q + 1]) {
-          add(P.force[s.i], s.f);
-          add(P.torque[s.i], s.t);
+    if (q > 0)
+      boundary(P, nl, t, dt, first_reaching(cut[q]), cut[q], cut[q + 1], thread_batch());
+  };
+  std::atomic<int> passes{0};
+#pragma omp parallel num_threads(threads)
+  {
+    if (omp_get_num_threads() != threads) {
+      // A smaller team than asked for (nested, limited): one thread, every boundary pass first.
+#pragma omp single
+      {
+        for (int q = 0; q < threads; ++q)
+          open(q);
+        for (int q = 0; q < threads; ++q)
+          rows(P, nl, t, dt, cut[q], cut[q + 1], cut[q + 1], thread_batch());
+      }
+    } else {
+      const int q = omp_get_thread_num();
+      const double t0 = omp_get_wtime();
+      open(q);
+      passes.fetch_add(1, std::memory_order_release);
+      // The rows that later blocks' boundary passes read are changed only after those passes.
+      const int lo = cut[q], hi = cut[q + 1];
+      const int wait_row = q + 1 < threads ? std::max(lo, first_reaching(hi)) : -1;
+      auto ready = [&] {
+        while (passes.load(std::memory_order_acquire) < threads) {
+#if defined(__x86_64__)
+          _mm_pause();
+#endif
         }
+      };
+      rows(P, nl, t, dt, lo, hi, hi, thread_batch(), wait_row, ready);
+      r.busy[q] = omp_get_wtime() - t0;
+      r.work[q] = nl.start[hi] - nl.start[lo];
+    }
   }
 }
 

@@ -26,21 +26,18 @@ struct ContactTable {
   }
 };
 
-// Sets p.force / p.torque to the spheres' contact loads (pair_forces.cpp; the other loops then
-// add theirs). Threads own the ranges' blocks of rows; loads across a block's end are spilled
-// and applied in a fixed order (same result for the same ranges). The bond loop uses per-thread
-// force buffers.
-struct PairSpill {
-  std::int32_t i;
-  V4 f, t;
-};
+// Scratch of the threaded loops, kept between steps: the bond loop's per-thread force buffers,
+// the wall loop's candidate loads.
 struct ThreadBuffers {
-  std::vector<std::vector<V4>> force, torque; // per thread, kept between steps
-  std::vector<std::vector<PairSpill>> spill;  // per thread
+  std::vector<std::vector<V4>> force, torque; // per thread
   std::vector<std::vector<V4>> wall_load;     // per wall, per candidate
 };
-void pair_forces(Particles& p, NeighborList& nl, const ContactTable& t, double dt,
-                 const ThreadRanges& ranges, ThreadBuffers& buffers);
+
+// Sets p.force / p.torque to the spheres' contact loads (pair_forces.cpp; the other loops then
+// add theirs). Threads own the ranges' blocks of rows and spheres; every sphere's loads are
+// summed in the one-thread order, so the result is the same for any thread count and ranges.
+// Records each thread's time and entries in the ranges (ThreadRanges::busy, work).
+void pair_forces(Particles& p, NeighborList& nl, const ContactTable& t, double dt, ThreadRanges& ranges);
 
 // Parallel bonds, and the linear contact acting beside each intact bond, measured from the
 // distance at formation (PFC's reference gap: an assembly is stress-free when bonded).

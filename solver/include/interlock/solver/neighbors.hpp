@@ -16,13 +16,15 @@ public:
   std::vector<std::int32_t> j;     // partner of entry k (> i)
   std::vector<V4> fs;              // shear force on j at entry k (w: 1 while in contact)
   std::vector<V4> mr;              // rolling moment on j at entry k (rolling resistance)
+  std::vector<std::int32_t> reach; // last partner of rows 0..i (derived, filled by the pair loop)
   double skin = 1e-3;
   int builds = 0;
 
   // Rebuild when any sphere moved more than half the skin since the last build (each thread
   // checks its range; one range when `r` does not cover the spheres).
   bool stale(const Particles& p, const ThreadRanges& r) const;
-  // Ranges of rows with about equal numbers of entries, one per thread.
+  // Ranges of rows, one per thread, with numbers of entries in proportion to the threads'
+  // measured speeds (equal at first).
   void balance(int threads, ThreadRanges& r) const;
   // `excluded(i, j)`: pairs never in contact here (same clump, bonded); called from `threads`
   // threads at once, so it must only read. The list is the same for any thread count.

@@ -9,6 +9,10 @@ namespace interlock::solver {
 
 struct ThreadRanges {
   std::vector<int> cut{0, 0}; // thread q takes spheres [cut[q], cut[q + 1])
+  // Each thread's seconds and neighbour entries in the last pair loop, and its entries per
+  // second smoothed over the steps: the cuts follow the threads' speeds (the cores of a machine
+  // need not be equally fast). Results do not depend on the cuts, only the time does.
+  std::vector<double> busy, work, rate;
   int threads() const { return static_cast<int>(cut.size()) - 1; }
   int size() const { return cut.back(); }
 };
@@ -22,9 +26,9 @@ template <class F> void on_ranges(const ThreadRanges& r, int n, F&& f) {
     return;
   }
 #pragma omp parallel num_threads(nt)
-  {
-    const int q = omp_get_thread_num();
-    f(q, r.cut[q], r.cut[q + 1]);
+  { // a smaller team than asked for (nested, limited) takes the ranges in turn
+    for (int q = omp_get_thread_num(); q < nt; q += omp_get_num_threads())
+      f(q, r.cut[q], r.cut[q + 1]);
   }
 }
 

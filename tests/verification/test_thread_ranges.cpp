@@ -1,0 +1,126 @@
+// Threads and their ranges change only the time: the pair loop and the walls give every sphere's
+// loads, every history and every wall reaction bit for bit as one thread does, for any number of
+// ranges and any cut between them (the cuts follow the threads' measured speeds).
+#include "solver_helpers.hpp"
+
+#include <catch2/catch.hpp>
+#include <cstring>
+#include <random>
+
+namespace {
+
+using namespace interlock::solver;
+
+bool same_bits(const std::vector<V4>& a, const std::vector<V4>& b) {
+  return a.size() == b.size() && std::memcmp(a.data(), b.data(), a.size() * sizeof(V4)) == 0;
+}
+
+// 4,096 spheres of two materials (one pair with rolling resistance) on a jittered lattice in a
+// box, radii such that about half the neighbours overlap, thrown with random velocities and
+// spins under gravity, stepped on one thread until the histories have built up; enough wall
+// candidates that the wall loop uses its threads.
+Engine pile() {
+  Engine e = vh::engine(2e4, 1e4, 20, 0.5, 2e-5);
+  e.gravity = V4{0, 0, -9.81, 0};
+  e.sort = true;
+  e.nl.skin = 5e-4;
+  e.table.resize(2);
+  contact::LinearParams c;
+  c.kn = 2e4, c.ks = 1e4, c.gamma_n = 20, c.mu = 0.5;
+  e.table.set(0, 0, c);
+  e.table.set(0, 1, c);
+  c.rolling = 1, c.mu_r = 0.1;
+  e.table.set(1, 1, c);
+  std::mt19937 rng(7);
+  std::uniform_real_distribution<double> u(-1, 1);
+  const int m = 16;
+  const double h = 0.004, L = m * h;
+  for (int x = 0; x < m; ++x)
+    for (int y = 0; y < m; ++y)
+      for (int z = 0; z < m; ++z) {
+        const double r = 0.00205 + 0.0001 * u(rng);
+        const int i = static_cast<int>(e.p.size());
+        e.p.add({(x + 0.5) * h + 1e-4 * u(rng), (y + 0.5) * h + 1e-4 * u(rng), (z + 0.5) * h, 0}, r,
+                vh::sphere_mass(r), (x + y + z) % 2, -1);
+        e.p.vel[i] = V4{0.05 * u(rng), 0.05 * u(rng), 0.05 * u(rng), e.p.vel[i].w};
+        e.p.omega[i] = V4{20 * u(rng), 20 * u(rng), 20 * u(rng), e.p.omega[i].w};
+      }
+  e.walls.push_back(vh::plane({0, 0, 0, 0}, {0, 0, 1, 0}));
+  e.walls.push_back(vh::plane({0, 0, 0, 0}, {1, 0, 0, 0}));
+  e.walls.push_back(vh::plane({L, 0, 0, 0}, {-1, 0, 0, 0}));
+  e.walls.push_back(vh::plane({0, 0, 0, 0}, {0, 1, 0, 0}));
+  e.walls.push_back(vh::plane({0, L, 0, 0}, {0, -1, 0, 0}));
+  e.alpha = 0.3;
+  for (int s = 0; s < 300; ++s)
+    e.step();
+  return e;
+}
+
+struct Loads {
+  std::vector<V4> force, torque, fs, mr, walls;
+};
+
+Loads loads(Engine e, const std::vector<int>& cut) {
+  ThreadRanges r;
+  r.cut = cut;
+  ThreadBuffers tb;
+  for (auto& w : e.walls)
+    w.force = V4{};
+  pair_forces(e.p, e.nl, e.table, e.dt, r);
+  wall_forces(e.p, e.walls, e.table, e.dt, r, tb);
+  Loads l{e.p.force, e.p.torque, e.nl.fs, e.nl.mr, {}};
+  for (const auto& w : e.walls)
+    l.walls.push_back(V4{w.force.x, w.force.y, w.force.z, w.kn_sum});
+  return l;
+}
+
+} // namespace
+
+TEST_CASE("threads and their cuts change nothing: pair and wall loads bit for bit as one thread's",
+          "[verification][solver]") {
+  const Engine e = pile();
+  const int n = static_cast<int>(e.p.size());
+  REQUIRE(e.sphere_contacts() > 1000);
+  size_t candidates = 0;
+  for (const auto& w : e.walls)
+    candidates += w.cand.size();
+  REQUIRE(candidates > 1024); // the wall loop's threaded path
+  size_t rolling = 0;
+  for (const auto& m : e.nl.mr)
+    rolling += m.x != 0 || m.y != 0 || m.z != 0;
+  REQUIRE(rolling > 50);
+  const Loads one = loads(e, {0, n});
+  for (const std::vector<int>& cut : std::vector<std::vector<int>>{
+           {0, n / 2, n}, {0, 7, n}, {0, n - 3, n}, {0, 900, 900, n}, {0, 500, 1333, 2480, n}}) {
+    INFO("cut " << cut[1] << " of " << n << " in " << cut.size() - 1 << " ranges");
+    const Loads many = loads(e, cut);
+    CHECK(same_bits(many.force, one.force));
+    CHECK(same_bits(many.torque, one.torque));
+    CHECK(same_bits(many.fs, one.fs));
+    CHECK(same_bits(many.mr, one.mr));
+    CHECK(same_bits(many.walls, one.walls));
+  }
+  // A changed load must show: the check can fail.
+  Engine moved = e;
+  int touching = n / 2;
+  while (touching < n && (e.nl.start[touching] == e.nl.start[touching + 1] || e.nl.fs[e.nl.start[touching]].w == 0))
+    ++touching;
+  REQUIRE(touching < n);
+  moved.p.pos[touching].x += 1e-6;
+  CHECK_FALSE(same_bits(loads(moved, {0, n / 2, n}).force, one.force));
+}
+
+TEST_CASE("a pile stepped on one and on three threads ends in the same state bit for bit",
+          "[verification][solver]") {
+  Engine a = pile(), b = a;
+  a.threads = 1;
+  b.threads = 3;
+  for (int s = 0; s < 500; ++s) {
+    a.step();
+    b.step();
+  }
+  CHECK(a.nl.builds == b.nl.builds);
+  CHECK(same_bits(a.p.pos, b.p.pos));
+  CHECK(same_bits(a.p.vel, b.p.vel));
+  CHECK(same_bits(a.p.omega, b.p.omega));
+}
