@@ -6,6 +6,7 @@
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
+#include <omp.h>
 
 namespace interlock::solver {
 
@@ -114,17 +115,21 @@ void Engine::step() {
     w.force = V4{};
     w.kn_sum = 0;
   }
-  pair_forces(p, nl, table, dt, ranges_); // sets the loads; bonds and walls add theirs
-  if (!bonds.empty()) {
-    const int broke = bond_forces(p, bonds, table, dt, threads, buffers);
-    if (broke > 0) {
-      bonds_broken += broke;
-      refresh_bonded();
-      rebuild(); // the broken pairs become ordinary contacts
+  if (bonds.empty() && ranges_.threads() > 1 && ranges_.size() == static_cast<int>(p.size())) {
+    team_step();
+  } else {
+    pair_forces(p, nl, table, dt, ranges_); // sets the loads; bonds and walls add theirs
+    if (!bonds.empty()) {
+      const int broke = bond_forces(p, bonds, table, dt, threads, buffers);
+      if (broke > 0) {
+        bonds_broken += broke;
+        refresh_bonded();
+        rebuild(); // the broken pairs become ordinary contacts
+      }
     }
+    wall_forces(p, walls, table, dt, ranges_, buffers);
+    integrate_spheres(p, gravity, dt, alpha, ranges_);
   }
-  wall_forces(p, walls, table, dt, ranges_, buffers);
-  integrate_spheres(p, gravity, dt, alpha, ranges_);
   if (!clumps.empty())
     integrate_clumps(p, clumps, clump_order_, gravity, dt, alpha, threads);
   for (auto& w : walls) {
@@ -141,6 +146,39 @@ void Engine::step() {
   }
   time += dt;
   ++steps;
+}
+
+void Engine::team_step() {
+  // Each thread loads and moves only its own range's spheres, so one team does the pairs, the
+  // walls and the integration, and waits once: every thread has read the positions it needs
+  // (its rows' partners, its boundary pass) before any moves its spheres. The same numbers as
+  // the loops one by one.
+  const int nt = ranges_.threads();
+  const auto& cut = ranges_.cut;
+  PairTeam pairs(p, nl, table, dt, ranges_);
+  wall_loads_open(walls, buffers);
+  ranges_.busy.assign(nt, 0.0);
+  ranges_.work.assign(nt, 0.0);
+#pragma omp parallel num_threads(nt)
+  {
+    if (omp_get_num_threads() != nt) { // a smaller team (nested, limited): one thread does all
+#pragma omp single
+      {
+        pairs.all();
+        wall_loads(p, walls, table, dt, 0, static_cast<int>(p.size()), buffers);
+        integrate_range(p, gravity, dt, alpha, 0, static_cast<int>(p.size()));
+      }
+    } else {
+      const int q = omp_get_thread_num();
+      const double t0 = omp_get_wtime();
+      pairs.block(q);
+      wall_loads(p, walls, table, dt, cut[q], cut[q + 1], buffers);
+      ranges_.record(q, omp_get_wtime() - t0, nl.start[cut[q + 1]] - nl.start[cut[q]]);
+#pragma omp barrier
+      integrate_range(p, gravity, dt, alpha, cut[q], cut[q + 1]);
+    }
+  }
+  wall_loads_sum(walls, buffers);
 }
 
 size_t Engine::sphere_contacts() const {

@@ -46,11 +46,13 @@ inline void integrate_one(Particles& p, int i, const V4& g, double dt, double al
 
 } // namespace
 
+void integrate_range(Particles& p, const V4& g, double dt, double alpha, int lo, int hi) {
+  for (int i = lo; i < hi; ++i)
+    integrate_one(p, i, g, dt, alpha);
+}
+
 void integrate_spheres(Particles& p, const V4& g, double dt, double alpha, const ThreadRanges& r) {
-  on_ranges(r, static_cast<int>(p.size()), [&](int, int lo, int hi) {
-    for (int i = lo; i < hi; ++i)
-      integrate_one(p, i, g, dt, alpha);
-  });
+  on_ranges(r, static_cast<int>(p.size()), [&](int, int lo, int hi) { integrate_range(p, g, dt, alpha, lo, hi); });
 }
 
 } // namespace interlock::solver

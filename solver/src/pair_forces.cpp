@@ -294,6 +294,8 @@ void boundary(Particles& P, const NeighborList& nl, const ContactTable& t, doubl
     c = 0;
   };
   for (int i = from; i < lo; ++i) {
+    if (nl.start[i + 1] == nl.start[i] || nl.j[nl.start[i + 1] - 1] < lo)
+      continue; // no partner in the block (a row's partners are in order): its sphere is not read
     const V4 pi = P.pos[i];
     for (int k = nl.start[i]; k < nl.start[i + 1]; ++k) {
       const int j = nl.j[k];
@@ -321,18 +323,9 @@ PairBatch& thread_batch() {
 
 } // namespace
 
-void pair_forces(Particles& P, NeighborList& nl, const ContactTable& t, double dt,
-                 ThreadRanges& r) {
+PairTeam::PairTeam(Particles& P, NeighborList& nl, const ContactTable& t, double dt, const ThreadRanges& r)
+    : P_(P), nl_(nl), t_(t), dt_(dt), cut_(r.cut) {
   const int n = static_cast<int>(P.size());
-  if (n == 0)
-    return;
-  const int threads = r.size() == n ? r.threads() : 1;
-  if (threads == 1) { // small scenes take many cheap steps: no team, no allocation
-    std::fill(P.force.begin(), P.force.end(), V4{});
-    std::fill(P.torque.begin(), P.torque.end(), V4{});
-    rows(P, nl, t, dt, 0, n, n, thread_batch());
-    return;
-  }
   // reach[i]: the last partner of rows 0..i; the rows from the first whose reach gets into a
   // block are those the block's boundary pass reads.
   if (nl.reach.size() != static_cast<size_t>(n)) {
@@ -344,49 +337,69 @@ void pair_forces(Particles& P, NeighborList& nl, const ContactTable& t, double d
       nl.reach[i] = m;
     }
   }
-  const auto& cut = r.cut;
-  auto first_reaching = [&](int c) {
-    return static_cast<int>(std::lower_bound(nl.reach.begin(), nl.reach.begin() + c, c) - nl.reach.begin());
+}
+
+int PairTeam::first_reaching(int c) const {
+  return static_cast<int>(std::lower_bound(nl_.reach.begin(), nl_.reach.begin() + c, c) - nl_.reach.begin());
+}
+
+// Block q: its loads cleared, then (q > 0) its boundary pass.
+void PairTeam::open(int q) {
+  std::fill(P_.force.begin() + cut_[q], P_.force.begin() + cut_[q + 1], V4{});
+  std::fill(P_.torque.begin() + cut_[q], P_.torque.begin() + cut_[q + 1], V4{});
+  if (q > 0)
+    boundary(P_, nl_, t_, dt_, first_reaching(cut_[q]), cut_[q], cut_[q + 1], thread_batch());
+}
+
+void PairTeam::block(int q) {
+  const int threads = static_cast<int>(cut_.size()) - 1;
+  open(q);
+  passes_.fetch_add(1, std::memory_order_release);
+  // The rows that later blocks' boundary passes read are changed only after those passes.
+  const int lo = cut_[q], hi = cut_[q + 1];
+  const int wait_row = q + 1 < threads ? std::max(lo, first_reaching(hi)) : -1;
+  auto ready = [&] {
+    while (passes_.load(std::memory_order_acquire) < threads) {
+#if defined(__x86_64__)
+      _mm_pause();
+#endif
+    }
   };
+  rows(P_, nl_, t_, dt_, lo, hi, hi, thread_batch(), wait_row, ready);
+}
+
+void PairTeam::all() { // every boundary pass before any row changes a history
+  const int threads = static_cast<int>(cut_.size()) - 1;
+  for (int q = 0; q < threads; ++q)
+    open(q);
+  for (int q = 0; q < threads; ++q)
+    rows(P_, nl_, t_, dt_, cut_[q], cut_[q + 1], cut_[q + 1], thread_batch());
+}
+
+void pair_forces(Particles& P, NeighborList& nl, const ContactTable& t, double dt, ThreadRanges& r) {
+  const int n = static_cast<int>(P.size());
+  if (n == 0)
+    return;
+  const int threads = r.size() == n ? r.threads() : 1;
+  if (threads == 1) { // small scenes take many cheap steps: no team, no allocation
+    std::fill(P.force.begin(), P.force.end(), V4{});
+    std::fill(P.torque.begin(), P.torque.end(), V4{});
+    rows(P, nl, t, dt, 0, n, n, thread_batch());
+    return;
+  }
+  PairTeam team(P, nl, t, dt, r);
   r.busy.assign(threads, 0.0);
   r.work.assign(threads, 0.0);
-  // Block q: its loads cleared, then (q > 0) its boundary pass, then its rows.
-  auto open = [&](int q) {
-    std::fill(P.force.begin() + cut[q], P.force.begin() + cut[q + 1], V4{});
-    std::fill(P.torque.begin() + cut[q], P.torque.begin() + cut[q + 1], V4{});
-    if (q > 0)
-      boundary(P, nl, t, dt, first_reaching(cut[q]), cut[q], cut[q + 1], thread_batch());
-  };
-  std::atomic<int> passes{0};
 #pragma omp parallel num_threads(threads)
   {
     if (omp_get_num_threads() != threads) {
-      // A smaller team than asked for (nested, limited): one thread, every boundary pass first.
 #pragma omp single
-      {
-        for (int q = 0; q < threads; ++q)
-          open(q);
-        for (int q = 0; q < threads; ++q)
-          rows(P, nl, t, dt, cut[q], cut[q + 1], cut[q + 1], thread_batch());
-      }
+      team.all();
     } else {
       const int q = omp_get_thread_num();
       const double t0 = omp_get_wtime();
-      open(q);
-      passes.fetch_add(1, std::memory_order_release);
-      // The rows that later blocks' boundary passes read are changed only after those passes.
-      const int lo = cut[q], hi = cut[q + 1];
-      const int wait_row = q + 1 < threads ? std::max(lo, first_reaching(hi)) : -1;
-      auto ready = [&] {
-        while (passes.load(std::memory_order_acquire) < threads) {
-#if defined(__x86_64__)
-          _mm_pause();
-#endif
-        }
-      };
-      rows(P, nl, t, dt, lo, hi, hi, thread_batch(), wait_row, ready);
-      r.busy[q] = omp_get_wtime() - t0;
-      r.work[q] = nl.start[hi] - nl.start[lo];
+      team.block(q);
+      r.record(q, omp_get_wtime() - t0, nl.start[r.cut[q + 1]] - nl.start[r.cut[q]]);
     }
   }
 }

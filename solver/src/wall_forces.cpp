@@ -157,19 +157,30 @@ void wall_forces(Particles& P, std::vector<Wall>& walls, const ContactTable& t, 
   // in a corner, touching two walls, is loaded by one thread and the walls need no barrier
   // between them. The candidates' loads are kept and each wall's reaction is summed after, in
   // candidate order: the same sums as one thread's, whatever the ranges.
+  wall_loads_open(walls, tb);
+  on_ranges(r, n, [&](int, int lo, int hi) { wall_loads(P, walls, t, dt, lo, hi, tb); });
+  wall_loads_sum(walls, tb);
+}
+
+void wall_loads_open(const std::vector<Wall>& walls, ThreadBuffers& tb) {
   tb.wall_load.resize(walls.size());
   for (size_t wi = 0; wi < walls.size(); ++wi)
     tb.wall_load[wi].resize(walls[wi].cand.size());
-  on_ranges(r, n, [&](int, int lo, int hi) {
-    WallBatch& b = thread_batch();
-    for (size_t wi = 0; wi < walls.size(); ++wi) {
-      Wall& w = walls[wi];
-      const long c0 = std::lower_bound(w.cand.begin(), w.cand.end(), lo) - w.cand.begin();
-      const long c1 = std::lower_bound(w.cand.begin() + c0, w.cand.end(), hi) - w.cand.begin();
-      WallPartial unused;
-      wall_range(P, w, c0, c1, t, dt, b, unused, tb.wall_load[wi].data());
-    }
-  });
+}
+
+void wall_loads(Particles& P, std::vector<Wall>& walls, const ContactTable& t, double dt, int lo, int hi,
+                ThreadBuffers& tb) {
+  WallBatch& b = thread_batch();
+  for (size_t wi = 0; wi < walls.size(); ++wi) {
+    Wall& w = walls[wi];
+    const long c0 = std::lower_bound(w.cand.begin(), w.cand.end(), lo) - w.cand.begin();
+    const long c1 = std::lower_bound(w.cand.begin() + c0, w.cand.end(), hi) - w.cand.begin();
+    WallPartial unused;
+    wall_range(P, w, c0, c1, t, dt, b, unused, tb.wall_load[wi].data());
+  }
+}
+
+void wall_loads_sum(std::vector<Wall>& walls, const ThreadBuffers& tb) {
   for (size_t wi = 0; wi < walls.size(); ++wi) {
     WallPartial sum;
     for (const V4& l : tb.wall_load[wi]) { // a candidate apart adds zeros: the sums are exact

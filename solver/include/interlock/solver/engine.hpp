@@ -51,6 +51,7 @@ private:
   std::vector<std::int32_t> clump_order_; // clumps by their members' place in memory (any order is correct)
   ThreadRanges ranges_; // the step's sphere ranges, one per thread (rows balanced by entries)
   void refresh_bonded();
+  void team_step(); // pairs, walls and integration in one team (no bonds)
 };
 
 } // namespace interlock::solver

@@ -11,5 +11,7 @@ namespace interlock::solver {
 // Returns nothing; forces include contacts, bonds and walls, gravity is added here. Each
 // thread takes its range (one range when `r` does not cover the spheres).
 void integrate_spheres(Particles& p, const V4& gravity, double dt, double alpha, const ThreadRanges& r);
+// The spheres [lo, hi) only (for a team run by the caller).
+void integrate_range(Particles& p, const V4& gravity, double dt, double alpha, int lo, int hi);
 
 } // namespace interlock::solver

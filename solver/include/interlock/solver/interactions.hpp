@@ -8,6 +8,7 @@
 #include "interlock/solver/ranges.hpp"
 #include "interlock/solver/walls.hpp"
 
+#include <atomic>
 #include <vector>
 
 namespace interlock::solver {
@@ -39,6 +40,26 @@ struct ThreadBuffers {
 // Records each thread's time and entries in the ranges (ThreadRanges::busy, work).
 void pair_forces(Particles& p, NeighborList& nl, const ContactTable& t, double dt, ThreadRanges& ranges);
 
+// The same loop for a team run by the caller (Engine::step runs the pairs, walls and integration
+// in one team): made before the team; then block(q) on each thread q of a team of
+// ranges.threads() threads, or all() on one thread when the team is smaller.
+class PairTeam {
+public:
+  PairTeam(Particles& p, NeighborList& nl, const ContactTable& t, double dt, const ThreadRanges& ranges);
+  void block(int q);
+  void all();
+
+private:
+  int first_reaching(int c) const;
+  void open(int q);
+  Particles& P_;
+  NeighborList& nl_;
+  const ContactTable& t_;
+  double dt_;
+  const std::vector<int>& cut_;
+  std::atomic<int> passes_{0};
+};
+
 // Parallel bonds, and the linear contact acting beside each intact bond, measured from the
 // distance at formation (PFC's reference gap: an assembly is stress-free when bonded).
 // Returns how many bonds broke in this step.
@@ -61,5 +82,11 @@ void build_wall_candidates(const Particles& p, std::vector<Wall>& walls, double 
 // candidate order: the same for any ranges).
 void wall_forces(Particles& p, std::vector<Wall>& walls, const ContactTable& t, double dt,
                  const ThreadRanges& ranges, ThreadBuffers& buffers);
+// The same in parts, for a team run by the caller: wall_loads_open before the team, wall_loads
+// on each thread's sphere range [lo, hi), wall_loads_sum after it.
+void wall_loads_open(const std::vector<Wall>& walls, ThreadBuffers& buffers);
+void wall_loads(Particles& p, std::vector<Wall>& walls, const ContactTable& t, double dt, int lo, int hi,
+                ThreadBuffers& buffers);
+void wall_loads_sum(std::vector<Wall>& walls, const ThreadBuffers& buffers);
 
 } // namespace interlock::solver

@@ -14,6 +14,10 @@ struct ThreadRanges {
   // need not be equally fast). Results do not depend on the cuts, only the time does.
   std::vector<double> busy, work, rate;
   int threads() const { return static_cast<int>(cut.size()) - 1; }
+  void record(int q, double seconds, double entries) {
+    busy[q] = seconds;
+    work[q] = entries;
+  }
   int size() const { return cut.back(); }
 };
 
