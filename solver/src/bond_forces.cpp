@@ -1,6 +1,8 @@
 // Parallel bonds over the bond list, in batches like the pair loop (pair_forces.cpp): the intact
 // bonds' kinematics, constants and state are gathered into arrays, the bond law runs over them
 // (contact::bond_batch_law, vectorised), and the state and loads are written back in bond order.
+// With threads, each takes a range of bonds and keeps their loads; then each thread adds to its
+// own spheres their bonds' loads in bond order (BondIndex): the one-thread sums, bit for bit.
 #include "interlock/solver/interactions.hpp"
 
 #include <algorithm>
@@ -38,9 +40,11 @@ void gather(const Particles& P, const contact::Bond& bd, long k, const ContactTa
   b.cfx[q] = bd.contact_fs.x, b.cfy[q] = bd.contact_fs.y, b.cfz[q] = bd.contact_fs.z;
 }
 
-// The batch's state back into the bonds and its loads into `force` / `torque` (the state's or
-// a thread's buffers); returns how many bonds broke. A broken bond keeps no force or moment.
-int scatter(std::vector<contact::Bond>& bonds, BondBatch& b, std::vector<V4>& force, std::vector<V4>& torque) {
+// The batch's state back into the bonds, and its loads into `force` / `torque` (the state's)
+// or, with `load`, into load[3k ..] (force on b with w = 1, torque on a, torque on b; a bond
+// that broke gets w = 0); returns how many bonds broke. A broken bond keeps no force or moment.
+int scatter(std::vector<contact::Bond>& bonds, BondBatch& b, std::vector<V4>& force, std::vector<V4>& torque,
+            V4* load) {
   int broke = 0;
   for (int q = 0; q < b.n; ++q) {
     auto& bd = bonds[b.k[q]];
@@ -49,6 +53,8 @@ int scatter(std::vector<contact::Bond>& bonds, BondBatch& b, std::vector<V4>& fo
       bd.broken = true;
       bd.fn = bd.mt = bd.fv = 0;
       bd.fs = bd.mb = V4{};
+      if (load)
+        load[3 * b.k[q]].w = 0;
       ++broke;
       continue;
     }
@@ -57,11 +63,17 @@ int scatter(std::vector<contact::Bond>& bonds, BondBatch& b, std::vector<V4>& fo
     bd.mb.x = b.mbx[q], bd.mb.y = b.mby[q], bd.mb.z = b.mbz[q];
     bd.contact_fs.x = b.cfx[q], bd.contact_fs.y = b.cfy[q], bd.contact_fs.z = b.cfz[q];
     const V4 fb{b.fbx[q], b.fby[q], b.fbz[q], 0};
+    const V4 ta{b.tax[q], b.tay[q], b.taz[q], 0}, tb{b.tbx[q], b.tby[q], b.tbz[q], 0};
+    if (load) {
+      V4* l = load + 3 * b.k[q];
+      l[0] = V4{fb.x, fb.y, fb.z, 1}, l[1] = ta, l[2] = tb;
+      continue;
+    }
     const int i = b.i[q], j = b.j[q];
     add(force[j], fb);
     sub(force[i], fb);
-    add(torque[j], V4{b.tbx[q], b.tby[q], b.tbz[q], 0});
-    add(torque[i], V4{b.tax[q], b.tay[q], b.taz[q], 0});
+    add(torque[j], tb);
+    add(torque[i], ta);
   }
   b.n = 0;
   return broke;
@@ -69,7 +81,7 @@ int scatter(std::vector<contact::Bond>& bonds, BondBatch& b, std::vector<V4>& fo
 
 // Bonds [lo, hi) through the batch.
 int bond_range(const Particles& P, std::vector<contact::Bond>& bonds, long lo, long hi, const ContactTable& t,
-               double dt, BondBatch& b, std::vector<V4>& force, std::vector<V4>& torque) {
+               double dt, BondBatch& b, std::vector<V4>& force, std::vector<V4>& torque, V4* load) {
   int broke = 0;
   for (long k = lo; k < hi; ++k) {
     if (k + 4 < hi) { // a bond is five cache lines: on their way a few bonds ahead
@@ -77,17 +89,20 @@ int bond_range(const Particles& P, std::vector<contact::Bond>& bonds, long lo, l
       for (size_t o = 0; o < sizeof(contact::Bond); o += 64)
         __builtin_prefetch(ahead + o);
     }
-    if (bonds[k].broken)
+    if (bonds[k].broken) {
+      if (load)
+        load[3 * k].w = 0;
       continue;
+    }
     gather(P, bonds[k], k, t, dt, b);
     if (b.n == contact::kBondBatch) {
       contact::bond_batch_law(b, dt);
-      broke += scatter(bonds, b, force, torque);
+      broke += scatter(bonds, b, force, torque, load);
     }
   }
   if (b.n > 0) {
     contact::bond_batch_law(b, dt);
-    broke += scatter(bonds, b, force, torque);
+    broke += scatter(bonds, b, force, torque, load);
   }
   return broke;
 }
@@ -100,39 +115,62 @@ BondBatch& thread_batch() {
 
 } // namespace
 
+void BondIndex::build(const Particles& P, const std::vector<contact::Bond>& bonds) {
+  const size_t n = P.size();
+  start.assign(n + 1, 0);
+  for (const auto& bd : bonds) {
+    ++start[P.index_of[bd.a] + 1];
+    ++start[P.index_of[bd.b] + 1];
+  }
+  for (size_t s = 0; s < n; ++s)
+    start[s + 1] += start[s];
+  entry.resize(start[n]);
+  std::vector<std::int32_t> fill(start.begin(), start.end() - 1);
+  for (size_t k = 0; k < bonds.size(); ++k) { // in bond order: each sphere's list ascends
+    entry[fill[P.index_of[bonds[k].a]]++] = static_cast<std::int32_t>(2 * k);
+    entry[fill[P.index_of[bonds[k].b]]++] = static_cast<std::int32_t>(2 * k + 1);
+  }
+  spheres = n;
+  bond_count = bonds.size();
+}
+
 int bond_forces(Particles& P, std::vector<contact::Bond>& bonds, const ContactTable& t, double dt,
-                int threads, ThreadBuffers& buf) {
+                const ThreadRanges& r, const BondIndex& index, ThreadBuffers& buf) {
   const long nb = static_cast<long>(bonds.size());
-  if (threads <= 1)
-    return bond_range(P, bonds, 0, nb, t, dt, thread_batch(), P.force, P.torque);
-  // Threads take contiguous ranges of bonds into their own force buffers, summed per sphere in
-  // thread order afterwards (same result for the same thread count).
   const int n = static_cast<int>(P.size());
-  buf.force.resize(threads);
-  buf.torque.resize(threads);
+  const int threads = r.size() == n ? r.threads() : 1;
+  if (threads <= 1 || index.spheres != P.size() || index.bond_count != bonds.size())
+    return bond_range(P, bonds, 0, nb, t, dt, thread_batch(), P.force, P.torque, nullptr);
+  buf.bond_load.resize(3 * static_cast<size_t>(nb));
+  V4* load = buf.bond_load.data();
   int broke = 0;
 #pragma omp parallel num_threads(threads) reduction(+ : broke)
   {
-    const int tid = omp_get_thread_num();
-    auto& fb = buf.force[tid];
-    auto& tb = buf.torque[tid];
-    if (fb.size() != static_cast<size_t>(n)) {
-      fb.assign(n, V4{});
-      tb.assign(n, V4{});
-    }
-    // Thread tid's range: nb / threads bonds, one more for the first nb % threads threads.
-    const long per = nb / threads, extra = nb % threads;
-    const long lo = tid * per + std::min<long>(tid, extra), hi = lo + per + (tid < extra ? 1 : 0);
-    broke += bond_range(P, bonds, lo, hi, t, dt, thread_batch(), fb, tb);
+    if (omp_get_num_threads() != threads) { // a smaller team (nested, limited): one thread
+#pragma omp single
+      broke += bond_range(P, bonds, 0, nb, t, dt, thread_batch(), P.force, P.torque, nullptr);
+    } else {
+      const int q = omp_get_thread_num();
+      const long lo = nb * q / threads, hi = nb * (q + 1) / threads;
+      broke += bond_range(P, bonds, lo, hi, t, dt, thread_batch(), P.force, P.torque, load);
 #pragma omp barrier
-#pragma omp for schedule(static)
-    for (int i = 0; i < n; ++i)
-      for (int q = 0; q < threads; ++q) {
-        add(P.force[i], buf.force[q][i]);
-        add(P.torque[i], buf.torque[q][i]);
-        buf.force[q][i] = V4{};
-        buf.torque[q][i] = V4{};
-      }
+      // Each sphere of the thread's range takes its bonds' loads in bond order, with the
+      // operations of the one-thread loop (on b: +force, +torque b; on a: -force, +torque a).
+      for (int s = r.cut[q]; s < r.cut[q + 1]; ++s)
+        for (std::int32_t e = index.start[s]; e < index.start[s + 1]; ++e) {
+          const V4* l = load + 3 * (index.entry[e] >> 1);
+          if (l[0].w == 0)
+            continue; // broken
+          const V4 f{l[0].x, l[0].y, l[0].z, 0};
+          if (index.entry[e] & 1) {
+            add(P.force[s], f);
+            add(P.torque[s], l[2]);
+          } else {
+            sub(P.force[s], f);
+            add(P.torque[s], l[1]);
+          }
+        }
+    }
   }
   return broke;
 }

@@ -30,6 +30,8 @@ void Engine::rebuild() {
     return bonded_.count((static_cast<std::uint64_t>(x) << 32) | y) != 0;
   }, threads);
   build_wall_candidates(p, walls, nl.skin);
+  if (!bonds.empty())
+    bond_index_.build(p, bonds);
   clump_order_ = clump_memory_order(p, clumps);
 }
 
@@ -120,7 +122,7 @@ void Engine::step() {
   } else {
     pair_forces(p, nl, table, dt, ranges_); // sets the loads; bonds and walls add theirs
     if (!bonds.empty()) {
-      const int broke = bond_forces(p, bonds, table, dt, threads, buffers);
+      const int broke = bond_forces(p, bonds, table, dt, ranges_, bond_index_, buffers);
       if (broke > 0) {
         bonds_broken += broke;
         refresh_bonded();

@@ -284,7 +284,7 @@ TEST_CASE("contact parts come from the registry, unknown names are refused", "[s
   CHECK_THAT(solver(zero + " -q -o " + out).err, Contains("mu_r"));
 }
 
-TEST_CASE("a bonded grid on a floor: two threads reproduce themselves and agree with one", "[verification][solver]") {
+TEST_CASE("a bonded grid on a floor: two threads reproduce themselves and one thread bit for bit", "[verification][solver]") {
   interlock::ParamSet p;
   interlock::gridgen::declare_grid_params(p);
   p.set("apertures-md", "2", "t");
@@ -310,10 +310,8 @@ TEST_CASE("a bonded grid on a floor: two threads reproduce themselves and agree 
   const auto pa = last_positions(a), pb = last_positions(b), pc = last_positions(c);
   CHECK(pa == pb);
   REQUIRE(pa.size() == pc.size());
-  double worst = 0;
-  for (size_t k = 0; k < pa.size(); ++k)
-    worst = std::max(worst, std::abs(pa[k] - pc[k]));
-  CHECK(worst < 1e-9); // summation order differs between thread counts: round-off only
+  REQUIRE(pa.size() > 100);
+  CHECK(pa == pc); // every sphere's loads are summed in the one-thread order: the same bits
 }
 
 TEST_CASE("density and mass scaling slow the dynamics and keep the weight", "[verification][solver]") {

@@ -1,6 +1,6 @@
-// Threads and their ranges change only the time: the pair loop and the walls give every sphere's
-// loads, every history and every wall reaction bit for bit as one thread does, for any number of
-// ranges and any cut between them (the cuts follow the threads' measured speeds).
+// Threads and their ranges change only the time: the pair loop, the bonds and the walls give
+// every sphere's loads, every history and every wall reaction bit for bit as one thread does, for
+// any number of ranges and any cut between them (the cuts follow the threads' measured speeds).
 #include "solver_helpers.hpp"
 
 #include <catch2/catch.hpp>
@@ -19,7 +19,7 @@ bool same_bits(const std::vector<V4>& a, const std::vector<V4>& b) {
 // box, radii such that about half the neighbours overlap, thrown with random velocities and
 // spins under gravity, stepped on one thread until the histories have built up; enough wall
 // candidates that the wall loop uses its threads.
-Engine pile() {
+Engine lattice() {
   Engine e = vh::engine(2e4, 1e4, 20, 0.5, 2e-5);
   e.gravity = V4{0, 0, -9.81, 0};
   e.sort = true;
@@ -51,6 +51,11 @@ Engine pile() {
   e.walls.push_back(vh::plane({0, 0, 0, 0}, {0, 1, 0, 0}));
   e.walls.push_back(vh::plane({0, L, 0, 0}, {0, -1, 0, 0}));
   e.alpha = 0.3;
+  return e;
+}
+
+Engine pile() {
+  Engine e = lattice();
   for (int s = 0; s < 300; ++s)
     e.step();
   return e;
@@ -120,6 +125,35 @@ TEST_CASE("a pile stepped on one and on three threads ends in the same state bit
     b.step();
   }
   CHECK(a.nl.builds == b.nl.builds);
+  CHECK(same_bits(a.p.pos, b.p.pos));
+  CHECK(same_bits(a.p.vel, b.p.vel));
+  CHECK(same_bits(a.p.omega, b.p.omega));
+}
+
+TEST_CASE("a bonded lattice breaking on one and on three threads ends in the same state bit for bit",
+          "[verification][solver]") {
+  // Each sphere bonded to its lattice neighbours along z (weak bonds: the throw breaks a part).
+  Engine a = lattice();
+  contact::BondLaw law;
+  law.emod = 1e6;
+  law.sigma_c = law.tau_c = 6e4;
+  const int m = 16;
+  for (int k = 0; k < m * m * m; ++k)
+    if (k % m + 1 < m) {
+      const V4 d = a.p.pos[k + 1] - a.p.pos[k];
+      a.bonds.push_back(contact::make_bond(k, k + 1, a.p.pos[k].w, a.p.pos[k + 1].w, std::sqrt(dot(d, d)), law));
+    }
+  Engine b = a;
+  a.threads = 1;
+  b.threads = 3;
+  for (int s = 0; s < 600; ++s) {
+    a.step();
+    b.step();
+  }
+  INFO("bonds broken " << a.bonds_broken << " of " << a.bonds.size());
+  CHECK(a.bonds_broken > 10);
+  CHECK(a.bonds_broken < static_cast<int>(a.bonds.size()) / 2);
+  CHECK(a.bonds_broken == b.bonds_broken);
   CHECK(same_bits(a.p.pos, b.p.pos));
   CHECK(same_bits(a.p.vel, b.p.vel));
   CHECK(same_bits(a.p.omega, b.p.omega));

@@ -43,6 +43,8 @@ struct Engine {
   void after_load() {
     refresh_bonded();
     clump_order_ = clump_memory_order(p, clumps);
+    if (!bonds.empty())
+      bond_index_.build(p, bonds);
   }
 
 private:
@@ -50,6 +52,7 @@ private:
   size_t bonds_seen_ = ~size_t{0};
   std::vector<std::int32_t> clump_order_; // clumps by their members' place in memory (any order is correct)
   ThreadRanges ranges_; // the step's sphere ranges, one per thread (rows balanced by entries)
+  BondIndex bond_index_; // each sphere's bonds (threaded bond loop; made at each rebuild)
   void refresh_bonded();
   void team_step(); // pairs, walls and integration in one team (no bonds)
 };

@@ -27,11 +27,11 @@ struct ContactTable {
   }
 };
 
-// Scratch of the threaded loops, kept between steps: the bond loop's per-thread force buffers,
-// the wall loop's candidate loads.
+// Scratch of the threaded loops, kept between steps: the bond loop's bond loads, the wall
+// loop's candidate loads.
 struct ThreadBuffers {
-  std::vector<std::vector<V4>> force, torque; // per thread
-  std::vector<std::vector<V4>> wall_load;     // per wall, per candidate
+  std::vector<V4> bond_load;               // per bond: force on b (w: 1 intact), torque on a, on b
+  std::vector<std::vector<V4>> wall_load; // per wall, per candidate
 };
 
 // Sets p.force / p.torque to the spheres' contact loads (pair_forces.cpp; the other loops then
@@ -60,11 +60,20 @@ private:
   std::atomic<int> passes_{0};
 };
 
+// Each sphere's bonds, in bond order (entry 2k: the sphere is bond k's a, 2k + 1: its b), for
+// the threaded bond loop; made again when the bonds or the spheres' order change.
+struct BondIndex {
+  std::vector<std::int32_t> start, entry;
+  size_t spheres = 0, bond_count = 0;
+  void build(const Particles& p, const std::vector<contact::Bond>& bonds);
+};
+
 // Parallel bonds, and the linear contact acting beside each intact bond, measured from the
 // distance at formation (PFC's reference gap: an assembly is stress-free when bonded).
-// Returns how many bonds broke in this step.
+// Returns how many bonds broke in this step. With threads (the ranges), the same loads bit for
+// bit as on one thread.
 int bond_forces(Particles& p, std::vector<contact::Bond>& bonds, const ContactTable& t, double dt,
-                int threads, ThreadBuffers& buffers);
+                const ThreadRanges& ranges, const BondIndex& index, ThreadBuffers& buffers);
 
 // Every contact as it stands (for frames): ids (sphere ids, or sphere id and wall index),
 // kind 0 sphere-sphere / 1 sphere-wall, contact point, normal (from the first to the second),
