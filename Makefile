@@ -58,6 +58,9 @@ TRI_APERTURES_paper = 8x6
 # Pullout in ballast: the triangular and the square grid of seed 003 in the same box.
 BALLAST_GRIDS ?= seed003-triangular75 seed003-square65
 BALLAST_SEEDS ?= 1 2 3
+# Threads per solver run (the results do not depend on them): auto takes the cores the other
+# jobs leave free, so under make -j2 the longer grid's run takes both once the other has ended.
+BALLAST_THREADS ?= auto
 BALLAST_SIZE_small = examples/07-pullout-ballast/scene.toml
 BALLAST_SIZE_paper = examples/07-pullout-ballast/scene.toml --set protocol.length=600mm --set protocol.width=400mm \
   --set protocol.height=400mm --set protocol.pull_distance=50mm
@@ -208,7 +211,7 @@ $(OUT)/pullout-ballast/%/report.csv: $(OUT)/pullout-ballast/clumps.h5
 	@mkdir -p $(OUT)/pullout-ballast/$*
 	$(BUILD)/gridgen/gridgen --preset $* $(BALLAST_GRID_$(SIZE)) --clamp-length 30 --trim-transverse back \
 	  -o $(OUT)/pullout-ballast/$*/grid.h5 --png $(OUT)/pullout-ballast/$*/grid.png -q
-	$(BUILD)/solver/solver $(BALLAST_SIZE_$(SIZE)) -o $(OUT)/pullout-ballast/$*/run.h5 -q --threads 1 \
+	$(BUILD)/solver/solver $(BALLAST_SIZE_$(SIZE)) -o $(OUT)/pullout-ballast/$*/run.h5 -q --threads $(BALLAST_THREADS) \
 	  --set grid.g.file=$(OUT)/pullout-ballast/$*/grid.h5 --set protocol.library=$(OUT)/pullout-ballast/clumps.h5 \
 	  --set protocol.seed=$(SEED) \
 	  --vtk $(OUT)/pullout-ballast/$*/vtk

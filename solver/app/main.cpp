@@ -22,7 +22,9 @@ int main(int argc, char** argv) {
   app.add_option("--set", overrides, "SECTION.KEY=VALUE: override a scene key (repeatable), e.g. "
                                      "--set protocol.normal_stress=50kPa --set run.threads=2");
   app.add_flag("--resume", o.resume, "continue a stopped run from its last checkpoint");
-  app.add_option("--threads", o.threads, "OpenMP threads (overrides [run] threads)");
+  std::string threads;
+  app.add_option("--threads", threads, "OpenMP threads (overrides [run] threads); auto: the cores other processes "
+                                       "leave free, measured again every 2 s (the results do not depend on it)");
   app.add_flag("-q,--quiet", o.quiet, "no progress");
   app.add_option("--stop-after", o.stop_after_steps, "stop after this many steps as if killed (tests)")
       ->group("");
@@ -36,6 +38,20 @@ int main(int argc, char** argv) {
     }
     if (scene_path.empty())
       fail("command line", "no scene file (solver SCENE.toml -o run.h5; --help)");
+    if (threads == "auto")
+      o.threads = -1;
+    else if (!threads.empty()) {
+      std::size_t used = 0;
+      int n = 0;
+      try {
+        n = std::stoi(threads, &used);
+      } catch (const std::exception&) {
+        used = 0;
+      }
+      if (used != threads.size() || n < 1 || n > 256)
+        fail("--threads", "'" + threads + "' is not a thread count (1..256) or auto");
+      o.threads = n;
+    }
     o.command_line = command_line(argc, argv);
     return solver::run_scene(solver::read_scene(scene_path, overrides), o);
   });

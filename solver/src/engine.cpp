@@ -105,6 +105,7 @@ double Engine::critical_dt(double safety) const {
 }
 
 void Engine::step() {
+  threads = std::max(1, threads); // ([run] threads = 0 is the runner's to share out)
   bool walls_moved = false;
   for (const auto& w : walls) {
     const V4 d = w.point - w.point0;

@@ -1,4 +1,5 @@
 #include "interlock/solver/runner.hpp"
+#include "interlock/solver/thread_share.hpp"
 
 #include "interlock/core/atomic_file.hpp"
 #include "interlock/core/error.hpp"
@@ -210,8 +211,12 @@ int run_scene(const Scene& sc, const RunOptions& o) {
   const std::string partial = o.output + ".partial", ckpt = o.output + ".checkpoint";
   Setup st = build_setup(sc);
   Engine& e = st.engine;
-  if (o.threads > 0)
+  if (o.threads != 0)
     e.threads = o.threads;
+  const bool share = e.threads <= 0; // --threads auto or [run] threads = 0
+  ThreadShare sharing;
+  if (share)
+    e.threads = sharing.threads();
   const int save_after = save_state_stage(st, sc);
   const std::string state_out = sc.run.get_text("save_state");
   if (save_after >= 0)
@@ -232,6 +237,8 @@ int run_scene(const Scene& sc, const RunOptions& o) {
     after_resume(st);
     if (o.threads > 0)
       e.threads = o.threads;
+    if (share)
+      e.threads = sharing.threads();
   } else {
     std::remove(ckpt.c_str());
     H5File f = H5File::create(partial);
@@ -304,15 +311,17 @@ int run_scene(const Scene& sc, const RunOptions& o) {
         save_checkpoint(ckpt, e, rp, sc.text);
       }
       const auto now = std::chrono::steady_clock::now();
+      if (share)
+        e.threads = sharing.update(now);
       if (!o.quiet && std::chrono::duration<double>(now - last).count() > 2.0) {
         last = now;
         const double el = std::chrono::duration<double>(now - t0).count();
         const double rate = (rp.step - first_step) / el, ts = e.time - rp.stage_t0;
         std::cerr << fmt::format("solver: {}step {}, t = {:.4g} s ({:.4g} of up to {:.4g} s in '{}'), "
-                                 "{:.0f} steps/s, stage ETA {:.0f} s, unbalanced force ratio {:.3g}\n",
+                                 "{:.0f} steps/s, stage ETA {:.0f} s, unbalanced force ratio {:.3g}, threads {}\n",
                                  nstages > 1 ? fmt::format("stage {}/{}, ", rp.stage + 1, nstages) : "",
                                  rp.step, e.time, ts, s.max_duration, s.name, rate,
-                                 (s.max_duration - ts) / e.dt / rate, e.unbalanced_force_ratio());
+                                 (s.max_duration - ts) / e.dt / rate, e.unbalanced_force_ratio(), e.threads);
       }
       if (o.stop_after_steps >= 0 && rp.step - first_step >= o.stop_after_steps)
         return 3; // as if killed: the partial file and the checkpoint stay

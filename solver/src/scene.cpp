@@ -113,7 +113,8 @@ void declare_run(ParamSet& p) {
          "multiplies every mass and moment of inertia (quasi-static runs; the time step grows "
          "with its square root); reported in run.h5");
   p.real("skin", "1", Dim::Length, "mm", 0, kInf, true, "Verlet skin");
-  p.integer("threads", 1, 1, 256, "OpenMP threads (results are reproducible per thread count)");
+  p.integer("threads", 1, 0, 256, "OpenMP threads, 0: the cores other processes leave free, measured again every 2 s "
+                                  "(only the time depends on them: the same run, bit for bit, on any count)");
   p.real("frame_interval", "0", Dim::Time, "s", 0, kInf, false, "frames in run.h5 every (0: first and last only)");
   p.real("series_interval", "0", Dim::Time, "s", 0, kInf, false, "time-series rows every (0: every 100 steps)");
   p.real("checkpoint_interval", "0", Dim::Time, "s", 0, kInf, false, "checkpoints every (0: none)");

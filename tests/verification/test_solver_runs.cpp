@@ -5,6 +5,7 @@
 #include "interlock/core/h5.hpp"
 #include "interlock/core/specimen_io.hpp"
 #include "interlock/gridgen/generate.hpp"
+#include "interlock/solver/thread_share.hpp"
 
 #include <catch2/catch.hpp>
 #include <cmath>
@@ -122,12 +123,42 @@ TEST_CASE("a killed run resumes from its checkpoint and ends bit-identical", "[v
   }
 }
 
-TEST_CASE("same scene, seed and thread count give the same run", "[verification][solver]") {
+TEST_CASE("same scene and seed give the same run, on any thread count and with --threads auto",
+          "[verification][solver]") {
   const auto sc = scene("det.toml", "0.05 s", 2);
-  const auto a = (cli_dir() / "det_a.h5").string(), b = (cli_dir() / "det_b.h5").string();
+  const auto a = (cli_dir() / "det_a.h5").string(), b = (cli_dir() / "det_b.h5").string(),
+             one = (cli_dir() / "det_1.h5").string(), three = (cli_dir() / "det_3.h5").string(),
+             share = (cli_dir() / "det_auto.h5").string();
   REQUIRE(solver(sc + " -q -o " + a).code == 0);
   REQUIRE(solver(sc + " -q -o " + b).code == 0);
+  REQUIRE(solver(sc + " -q -o " + one + " --threads 1").code == 0);
+  REQUIRE(solver(sc + " -q -o " + three + " --threads 3").code == 0);
+  REQUIRE(solver(sc + " -q -o " + share + " --threads auto").code == 0);
   CHECK(last_positions(a) == last_positions(b));
+  CHECK(last_positions(one) == last_positions(a));
+  CHECK(last_positions(three) == last_positions(a));
+  CHECK(last_positions(share) == last_positions(a));
+  CHECK(column(three, "wall.top.normal_stress [Pa]") == column(a, "wall.top.normal_stress [Pa]"));
+  CHECK(column(three, "wall.floor.fz [N]") == column(a, "wall.floor.fz [N]"));
+  for (const char* bad : {"0", "two", "300", "2x"}) {
+    fs::remove(one);
+    const Run r = solver(sc + " -q -o " + one + " --threads " + bad);
+    INFO(bad << " -> " << r.err);
+    CHECK(r.code != 0);
+    CHECK(lines(r.err) == 1);
+    CHECK_THAT(r.err, Contains("--threads") && Contains(bad));
+    CHECK_FALSE(fs::exists(one));
+  }
+}
+
+TEST_CASE("the auto thread count: a thread more for most of a free core, one less when others need it", "[solver]") {
+  using interlock::solver::next_threads;
+  CHECK(next_threads(1, 2, 1.95) == 2); // the other job ended
+  CHECK(next_threads(1, 2, 1.0) == 1);  // one core busy elsewhere
+  CHECK(next_threads(2, 2, 1.0) == 1);  // another job started
+  CHECK(next_threads(2, 2, 1.7) == 2);  // a little load elsewhere: keep both
+  CHECK(next_threads(1, 8, 5.1) == 5);
+  CHECK(next_threads(4, 8, 0.2) == 1);
 }
 
 TEST_CASE("bad scenes: one line naming the key, non-zero exit, no run file", "[solver][errors]") {

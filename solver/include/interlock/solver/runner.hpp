@@ -13,7 +13,7 @@ struct RunOptions {
   std::string vtk_dir;     // empty: none
   bool resume = false;
   bool quiet = false;
-  int threads = 0;         // 0: the scene's
+  int threads = 0;         // 0: the scene's; -1 (--threads auto): the cores other processes leave free
   std::string command_line;
   long stop_after_steps = -1; // testing aid: stop (as if killed) after this many steps
 };
