@@ -25,7 +25,9 @@ SEED      ?= 1
 GRID      ?= seed000-biaxial65
 DIRECTION ?= MD CMD
 STRESSES  ?= 12.5 25 50
-PULL_THREADS ?= 1
+# Threads per solver run (a run does not depend on them): auto takes the cores the other jobs
+# of make -j leave free, so the last runs of a target take both cores.
+PULL_THREADS ?= auto
 PULL_SIZE_small = examples/03-pullout/scene.toml
 PULL_SIZE_paper = examples/03-pullout/scene.toml --set protocol.length=300mm --set protocol.width=300mm \
   --set protocol.height=400mm --set protocol.d50=16.8mm --set protocol.cu=1.5 --set protocol.pull_distance=45mm
@@ -34,7 +36,7 @@ PULL_APERTURES_paper = 4x4
 # Direct shear: GRID and STRESSES given on the command line apply; otherwise seed 001's grid at 50 kPa.
 SHEAR_GRID     = $(if $(filter command line,$(origin GRID)),$(GRID),seed001-biaxial40)
 SHEAR_STRESSES = $(if $(filter command line,$(origin STRESSES)),$(STRESSES),50)
-SHEAR_THREADS ?= 1
+SHEAR_THREADS ?= auto
 SHEAR_SIZE_small = examples/04-direct-shear/scene.toml
 SHEAR_SIZE_paper = examples/04-direct-shear/scene.toml --set protocol.upper_length=300mm \
   --set protocol.lower_length=360mm --set protocol.width=300mm --set protocol.upper_height=200mm \
@@ -48,6 +50,7 @@ EXT_SIZE_paper = --set run.density_scaling=1e2
 # Triaxial: GRID on the command line applies; otherwise seed 004's rectangular grid. CONFINING in kPa.
 TRI_GRID = $(if $(filter command line,$(origin GRID)),$(GRID),seed004-rect46x64)
 CONFINING ?= 34.5
+TRI_THREADS ?= auto
 CYCLES_small = 12
 CYCLES_paper = 100
 TRI_SIZE_small = examples/06-triaxial/scene.toml
@@ -58,8 +61,6 @@ TRI_APERTURES_paper = 8x6
 # Pullout in ballast: the triangular and the square grid of seed 003 in the same box.
 BALLAST_GRIDS ?= seed003-triangular75 seed003-square65
 BALLAST_SEEDS ?= 1 2 3
-# Threads per solver run (the results do not depend on them): auto takes the cores the other
-# jobs leave free, so under make -j2 the longer grid's run takes both once the other has ended.
 BALLAST_THREADS ?= auto
 BALLAST_SIZE_small = examples/07-pullout-ballast/scene.toml
 BALLAST_SIZE_paper = examples/07-pullout-ballast/scene.toml --set protocol.length=600mm --set protocol.width=400mm \
@@ -265,7 +266,7 @@ $(OUT)/triaxial/grid/report.csv: $(OUT)/triaxial/inputs.stamp
 # One triaxial run (used by the two rules above).
 triaxial-run:
 	@mkdir -p $(RUN)
-	$(BUILD)/solver/solver $(TRI_SIZE_$(SIZE)) -o $(RUN)/run.h5 -q --threads 1 \
+	$(BUILD)/solver/solver $(TRI_SIZE_$(SIZE)) -o $(RUN)/run.h5 -q --threads $(TRI_THREADS) \
 	  --set grid.g.file=$(OUT)/triaxial/grid.h5 --set protocol.library=$(OUT)/triaxial/clumps.h5 \
 	  --set protocol.confining_stress=$(CONFINING)kPa --set protocol.cycles=$(CYCLES_$(SIZE)) --set protocol.seed=$(SEED) $(EXTRA) --vtk $(RUN)/vtk
 	$(BUILD)/postproc/postproc curves $(RUN)/run.h5 --x time --y triaxial.settlement -o $(RUN) -q
