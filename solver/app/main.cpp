@@ -24,7 +24,8 @@ int main(int argc, char** argv) {
   app.add_flag("--resume", o.resume, "continue a stopped run from its last checkpoint");
   std::string threads;
   app.add_option("--threads", threads, "OpenMP threads (overrides [run] threads); auto: the cores other processes "
-                                       "leave free, measured again every 2 s (the results do not depend on it)");
+                                       "leave free, measured again every 2 s (the results do not depend on it)")
+      ->check(CLI::IsMember({"auto"}) | CLI::Range(1, 256));
   app.add_flag("-q,--quiet", o.quiet, "no progress");
   app.add_option("--stop-after", o.stop_after_steps, "stop after this many steps as if killed (tests)")
       ->group("");
@@ -38,20 +39,8 @@ int main(int argc, char** argv) {
     }
     if (scene_path.empty())
       fail("command line", "no scene file (solver SCENE.toml -o run.h5; --help)");
-    if (threads == "auto")
-      o.threads = -1;
-    else if (!threads.empty()) {
-      std::size_t used = 0;
-      int n = 0;
-      try {
-        n = std::stoi(threads, &used);
-      } catch (const std::exception&) {
-        used = 0;
-      }
-      if (used != threads.size() || n < 1 || n > 256)
-        fail("--threads", "'" + threads + "' is not a thread count (1..256) or auto");
-      o.threads = n;
-    }
+    if (!threads.empty())
+      o.threads = threads == "auto" ? -1 : std::stoi(threads); // checked above
     o.command_line = command_line(argc, argv);
     return solver::run_scene(solver::read_scene(scene_path, overrides), o);
   });
