@@ -287,13 +287,8 @@ void run_curves(const RunFile& r, const Options& o, std::vector<std::string>& w)
     fail(r.path(), "the run's series are empty");
   Table t;
   auto with_unit = [](const std::string& n) { return n.find(" [") == std::string::npos ? n + " [-]" : n; };
-  std::string xn = o.x_series, yn = o.y_series;
-  for (const auto& n : s.names) {
-    if (n.rfind(o.x_series, 0) == 0)
-      xn = n;
-    if (n.rfind(o.y_series, 0) == 0)
-      yn = n;
-  }
+  const std::string& xn = s.full_name(o.x_series, r.path());
+  const std::string& yn = s.full_name(o.y_series, r.path());
   t.header = {with_unit(xn), with_unit(yn)};
   std::vector<double> stage;
   double keep = -1;

@@ -24,18 +24,26 @@ std::vector<std::string> lines_of(const std::string& s) {
 
 } // namespace
 
-std::vector<double> Series::column(const std::string& name, const std::string& source) const {
+size_t Series::index(const std::string& name, const std::string& source) const {
   for (size_t c = 0; c < names.size(); ++c)
-    if (names[c] == name || names[c].rfind(name + " [", 0) == 0) {
-      std::vector<double> out(rows());
-      for (size_t r = 0; r < rows(); ++r)
-        out[r] = values[r * names.size() + c];
-      return out;
-    }
+    if (names[c] == name || names[c].rfind(name + " [", 0) == 0)
+      return c;
   std::string list;
   for (const auto& n : names)
     list += (list.empty() ? "" : ", ") + n;
   fail(source, "series", name, "no such series (the run has: " + list + ")");
+}
+
+std::vector<double> Series::column(const std::string& name, const std::string& source) const {
+  const size_t c = index(name, source);
+  std::vector<double> out(rows());
+  for (size_t r = 0; r < rows(); ++r)
+    out[r] = values[r * names.size() + c];
+  return out;
+}
+
+const std::string& Series::full_name(const std::string& name, const std::string& source) const {
+  return names[index(name, source)];
 }
 
 RunFile::RunFile(const std::string& path) : path_(path) {

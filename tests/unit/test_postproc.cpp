@@ -77,6 +77,16 @@ Specimen small_grid() {
 }
 } // namespace
 
+TEST_CASE("a series is found by its whole name, not by a longer one it begins", "[postproc]") {
+  Series se;
+  se.names = {"time [s]", "triaxial.deviator_target [Pa]", "triaxial.deviator [Pa]"};
+  se.values = {0, 10, 1, 1, 20, 2};
+  CHECK(se.full_name("triaxial.deviator", "run") == "triaxial.deviator [Pa]");
+  CHECK(se.column("triaxial.deviator", "run") == std::vector<double>{1, 2});
+  CHECK(se.full_name("triaxial.deviator_target [Pa]", "run") == "triaxial.deviator_target [Pa]");
+  CHECK_THROWS_WITH(se.column("triaxial.dev", "run"), Contains("triaxial.dev") && Contains("no such series"));
+}
+
 TEST_CASE("roses recover a sampled anisotropy: a = 0.4, theta_c = 30 deg", "[postproc][roses]") {
   const auto in = sampled(0.4, 30 * kPi / 180, 10, 0.3, 50 * kPi / 180, 1);
   const RoseFit r = fit_roses(in, "xz", 10);

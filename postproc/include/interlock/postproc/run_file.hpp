@@ -27,7 +27,13 @@ struct Series {
   std::vector<double> values; // rows x names
   std::vector<std::string> stages; // names behind the "stage [-]" column (protocol runs)
   size_t rows() const { return names.empty() ? 0 : values.size() / names.size(); }
+  // A series by its name with or without its unit ("triaxial.deviator" is
+  // "triaxial.deviator [Pa]", not "triaxial.deviator_target [Pa]"); throws naming the source.
   std::vector<double> column(const std::string& name, const std::string& source) const;
+  const std::string& full_name(const std::string& name, const std::string& source) const;
+
+private:
+  size_t index(const std::string& name, const std::string& source) const;
 };
 
 class RunFile {
