@@ -28,7 +28,7 @@ void Engine::rebuild() {
     if (x > y)
       std::swap(x, y);
     return bonded_.count((static_cast<std::uint64_t>(x) << 32) | y) != 0;
-  }, threads);
+  }, threads, &ranges_);
   build_wall_candidates(p, walls, nl.skin);
   if (!bonds.empty())
     bond_index_.build(p, bonds);

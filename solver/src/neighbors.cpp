@@ -7,56 +7,6 @@
 #include <omp.h>
 
 namespace interlock::solver {
-namespace {
-
-// Open-addressing map from a pair of stable ids to its shear history.
-class HistoryMap {
-public:
-  explicit HistoryMap(size_t n) {
-    size_t cap = 16;
-    while (cap < 2 * n + 1)
-      cap *= 2;
-    keys_.assign(cap, kEmpty);
-    vals_.resize(cap);
-    mvals_.resize(cap);
-    mask_ = cap - 1;
-  }
-  void put(std::uint64_t k, const V4& v, const V4& m) {
-    size_t h = hash(k);
-    while (keys_[h] != kEmpty && keys_[h] != k)
-      h = (h + 1) & mask_;
-    keys_[h] = k;
-    vals_[h] = v;
-    mvals_[h] = m;
-  }
-  // Index of k's slot, or -1.
-  long find(std::uint64_t k) const {
-    size_t h = hash(k);
-    while (keys_[h] != kEmpty) {
-      if (keys_[h] == k)
-        return static_cast<long>(h);
-      h = (h + 1) & mask_;
-    }
-    return -1;
-  }
-  const V4& val(long h) const { return vals_[h]; }
-  const V4& mval(long h) const { return mvals_[h]; }
-
-private:
-  static constexpr std::uint64_t kEmpty = ~0ull;
-  size_t hash(std::uint64_t k) const { return (k * 0x9E3779B97F4A7C15ull >> 17) & mask_; }
-  std::vector<std::uint64_t> keys_;
-  std::vector<V4> vals_, mvals_;
-  size_t mask_ = 0;
-};
-
-std::uint64_t pair_key(std::int32_t a, std::int32_t b) {
-  if (a > b)
-    std::swap(a, b);
-  return (static_cast<std::uint64_t>(a) << 32) | static_cast<std::uint32_t>(b);
-}
-
-} // namespace
 
 bool NeighborList::stale(const Particles& p, const ThreadRanges& r) const {
   if (pos0_.size() != p.size())
@@ -107,19 +57,39 @@ void NeighborList::balance(int threads, ThreadRanges& r) const {
 }
 
 void NeighborList::build(const Particles& p, const std::function<bool(int, int)>& excluded,
-                         int threads) {
+                         int threads, const ThreadRanges* ranges) {
   const size_t n = p.size();
-  // Histories of pairs in contact, by stable ids (spheres may have been re-sorted).
-  size_t live = 0;
-  for (const auto& h : fs)
-    live += h.w != 0;
-  HistoryMap old(live);
-  if (pos0_.size() == n && !start.empty())
+  // Histories of pairs in contact, by stable ids (spheres may have been re-sorted): the old list
+  // stays as it is until the new one is made, and a pair's old entry is in the old row of its
+  // lower old index (a row has a few entries).
+  const bool carry = pos0_.size() == n && !start.empty();
+  std::vector<std::int32_t> old_at; // stable id -> index at the last build, or -1
+  if (carry) {
+    std::int32_t top = -1;
+    for (std::int32_t id : old_id_)
+      top = std::max(top, id);
+    old_at.assign(static_cast<size_t>(top) + 1, -1);
     for (size_t i = 0; i < n; ++i)
-      for (std::int32_t k = start[i]; k < start[i + 1]; ++k)
-        if (fs[k].w != 0)
-          old.put(pair_key(old_id_[i], old_id_[j[k]]), fs[k],
-                  k < static_cast<std::int32_t>(mr.size()) ? mr[k] : V4{});
+      old_at[old_id_[i]] = static_cast<std::int32_t>(i);
+  }
+  auto history = [&](std::int32_t ida, std::int32_t idb, V4& h, V4& m) {
+    h = m = V4{};
+    if (!carry || static_cast<size_t>(std::max(ida, idb)) >= old_at.size())
+      return;
+    std::int32_t a = old_at[ida], b = old_at[idb];
+    if (a < 0 || b < 0)
+      return;
+    if (a > b)
+      std::swap(a, b);
+    for (std::int32_t k = start[a]; k < start[a + 1]; ++k)
+      if (j[k] == b) {
+        if (fs[k].w != 0) {
+          h = fs[k];
+          m = k < static_cast<std::int32_t>(mr.size()) ? mr[k] : V4{};
+        }
+        return;
+      }
+  };
 
   double rmax = 0;
   double lo[3] = {1e300, 1e300, 1e300}, hi[3] = {-1e300, -1e300, -1e300};
@@ -176,7 +146,10 @@ void NeighborList::build(const Particles& p, const std::function<bool(int, int)>
 #pragma omp parallel num_threads(nt) if (nt > 1)
   {
     const int t = omp_get_thread_num();
-    const size_t lo = n * t / nt, hi = n * (t + 1) / nt;
+    // The step's ranges when they fit (each core reads the old rows it last wrote), else equal.
+    const bool same = ranges && ranges->threads() == nt && ranges->size() == static_cast<int>(n);
+    const size_t lo = same ? ranges->cut[t] : n * t / nt;
+    const size_t hi = same ? ranges->cut[t + 1] : n * (t + 1) / nt;
     Block& b = blocks[t];
     std::vector<std::int32_t> row;
     for (size_t i = lo; i < hi; ++i) {
@@ -204,9 +177,10 @@ void NeighborList::build(const Particles& p, const std::function<bool(int, int)>
       std::sort(row.begin(), row.end());
       for (std::int32_t o : row) {
         b.j.push_back(o);
-        const long h = old.find(pair_key(p.id[i], p.id[o]));
-        b.fs.push_back(h >= 0 ? old.val(h) : V4{});
-        b.mr.push_back(h >= 0 ? old.mval(h) : V4{});
+        V4 h, m;
+        history(p.id[i], p.id[o], h, m);
+        b.fs.push_back(h);
+        b.mr.push_back(m);
       }
       b.count.push_back(static_cast<std::int32_t>(row.size()));
     }

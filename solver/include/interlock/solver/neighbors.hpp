@@ -27,8 +27,10 @@ public:
   // measured speeds (equal at first).
   void balance(int threads, ThreadRanges& r) const;
   // `excluded(i, j)`: pairs never in contact here (same clump, bonded); called from `threads`
-  // threads at once, so it must only read. The list is the same for any thread count.
-  void build(const Particles& p, const std::function<bool(int, int)>& excluded, int threads = 1);
+  // threads at once, so it must only read; the threads take the rows of `ranges` when given
+  // (the step's), else equal shares. The list is the same for any thread count and ranges.
+  void build(const Particles& p, const std::function<bool(int, int)>& excluded, int threads = 1,
+             const ThreadRanges* ranges = nullptr);
   size_t entries() const { return j.size(); }
 
   // Positions and ids at the last build (entries refer to those indices); kept for checkpoints.
