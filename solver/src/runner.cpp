@@ -229,10 +229,25 @@ int run_scene(const Scene& sc, const RunOptions& o) {
     after_resume(st);
     e.threads = threads;
   }
+  // A run that ends in an error (a stage's check, a diverged step) leaves no partial file: it
+  // would end the same way when resumed. A killed run keeps it (and its checkpoint), and so
+  // does a resume refused before it starts (another scene, say).
+  struct Discard {
+    std::string partial, ckpt;
+    bool armed = false;
+    ~Discard() {
+      if (armed) {
+        std::error_code ec;
+        fs::remove(partial, ec);
+        fs::remove(ckpt, ec);
+      }
+    }
+  } discard{partial, ckpt};
   if (o.resume) {
     if (!fs::exists(partial))
       fail(partial, "nothing to resume: no partial run file");
     load_checkpoint(ckpt, e, rp, sc.text);
+    discard.armed = true;
     st.report = rp.report;
     after_resume(st);
     if (o.threads > 0)
@@ -241,6 +256,7 @@ int run_scene(const Scene& sc, const RunOptions& o) {
       e.threads = sharing.threads();
   } else {
     std::remove(ckpt.c_str());
+    discard.armed = true;
     H5File f = H5File::create(partial);
     write_static(f, st, sc, o.command_line);
   }
@@ -323,8 +339,10 @@ int run_scene(const Scene& sc, const RunOptions& o) {
                                  rp.step, e.time, ts, s.max_duration, s.name, rate,
                                  (s.max_duration - ts) / e.dt / rate, e.unbalanced_force_ratio(), e.threads);
       }
-      if (o.stop_after_steps >= 0 && rp.step - first_step >= o.stop_after_steps)
+      if (o.stop_after_steps >= 0 && rp.step - first_step >= o.stop_after_steps) {
+        discard.armed = false;
         return 3; // as if killed: the partial file and the checkpoint stay
+      }
     }
     if (s.leave)
       s.leave(st);
@@ -356,6 +374,7 @@ int run_scene(const Scene& sc, const RunOptions& o) {
     write_pvd(o.vtk_dir, rp.frame_times);
   fs::rename(partial, o.output);
   std::remove(ckpt.c_str());
+  discard.armed = false;
   if (!o.quiet)
     std::cerr << fmt::format("solver: {} steps, {} stages, {} frames, wrote {}\n", rp.step, nstages,
                              rp.frames, o.output);

@@ -151,6 +151,20 @@ pull_mass_scaling = 2e3
 
 } // namespace
 
+TEST_CASE("a preparation that cannot reach its density ends in one line and leaves no partial file", "[protocol][errors]") {
+  const auto grid = preset_grid("seed000-biaxial65", "pull_grid_dense.h5", "1", "2", {{"clamp-length", "30"}, {"trim-transverse", "back"}});
+  const auto lib = ball_library();
+  const auto out = (cli_dir() / "pull_dense.h5").string();
+  const Run r = solver(pullout_scene("pull_dense.toml", grid, lib) + " -q -o " + out + " --set protocol.dry_density=2400");
+  INFO(r.err);
+  CHECK(r.code != 0);
+  CHECK(lines(r.err) == 1);
+  CHECK_THAT(r.err, Contains("dry_density") && Contains("2400") && Contains("could not be compacted"));
+  CHECK_FALSE(fs::exists(out));
+  CHECK_FALSE(fs::exists(out + ".partial"));
+  CHECK_FALSE(fs::exists(out + ".checkpoint"));
+}
+
 TEST_CASE("pullout, reduced: every stage runs, the servo holds, mass is kept, the grid resists", "[verification][protocol]") {
   const auto grid = preset_grid("seed000-biaxial65", "pull_grid.h5", "1", "2", {{"clamp-length", "30"}, {"trim-transverse", "back"}});
   const auto lib = ball_library();
