@@ -247,9 +247,9 @@ int run_scene(const Scene& sc, const RunOptions& o) {
     if (!fs::exists(partial))
       fail(partial, "nothing to resume: no partial run file");
     load_checkpoint(ckpt, e, rp, sc.text);
-    discard.armed = true;
     st.report = rp.report;
     after_resume(st);
+    discard.armed = true; // restored: from here on it is the run's own error
     if (o.threads > 0)
       e.threads = o.threads;
     if (share)
