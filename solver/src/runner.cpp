@@ -120,6 +120,9 @@ void write_frame(H5File& f, const Engine& e, long index) {
   write_run_frame(f, index, fr);
 }
 
+// The VTK frame k of a run's `--vtk` folder (the .pvd lists them by these names).
+std::string vtk_frame_name(long k) { return fmt::format("frame_{:06d}.vtp", k); }
+
 void write_vtk_frame(const std::string& dir, const Engine& e, long index) {
   PolyData d;
   PointField radius{"radius", {}, 1}, id{"id", {}, 1}, vel{"velocity", {}, 3}, mat{"material", {}, 1};
@@ -141,14 +144,14 @@ void write_vtk_frame(const std::string& dir, const Engine& e, long index) {
     force.values.push_back(b.fn);
   }
   d.line_fields = {strain, force};
-  write_vtp((fs::path(dir) / fmt::format("frame_{:06d}.vtp", index)).string(), d);
+  write_vtp((fs::path(dir) / vtk_frame_name(index)).string(), d);
 }
 
 void write_pvd(const std::string& dir, const std::vector<double>& times) {
   std::ofstream f(fs::path(dir) / "run.pvd");
   f << "<?xml version=\"1.0\"?>\n<VTKFile type=\"Collection\" version=\"0.1\">\n<Collection>\n";
   for (size_t k = 0; k < times.size(); ++k)
-    f << fmt::format("<DataSet timestep=\"{:.9g}\" file=\"frame_{:06d}.vtp\"/>\n", times[k], k);
+    f << fmt::format("<DataSet timestep=\"{:.9g}\" file=\"{}\"/>\n", times[k], vtk_frame_name(static_cast<long>(k)));
   f << "</Collection>\n</VTKFile>\n";
 }
 
@@ -230,19 +233,27 @@ int run_scene(const Scene& sc, const RunOptions& o) {
     e.threads = threads;
   }
   // A run that ends in an error (a stage's check, a diverged step) leaves no partial file: it
-  // would end the same way when resumed. A killed run keeps it (and its checkpoint), and so
-  // does a resume refused before it starts (another scene, say).
+  // would end the same way when resumed. Its VTK frames go too (and their folder, if that is
+  // then empty). A killed run keeps them all (and its checkpoint), and so does a resume refused
+  // before it starts (another scene, say).
   struct Discard {
-    std::string partial, ckpt;
+    std::string partial, ckpt, vtk;
+    const long& frames;
     bool armed = false;
     ~Discard() {
-      if (armed) {
-        std::error_code ec;
-        fs::remove(partial, ec);
-        fs::remove(ckpt, ec);
-      }
+      if (!armed)
+        return;
+      std::error_code ec;
+      fs::remove(partial, ec);
+      fs::remove(ckpt, ec);
+      if (vtk.empty())
+        return;
+      for (long k = 0; k < frames; ++k)
+        fs::remove(fs::path(vtk) / vtk_frame_name(k), ec);
+      if (fs::is_directory(vtk, ec) && fs::is_empty(vtk, ec))
+        fs::remove(vtk, ec);
     }
-  } discard{partial, ckpt};
+  } discard{partial, ckpt, o.vtk_dir, rp.frames};
   if (o.resume) {
     if (!fs::exists(partial))
       fail(partial, "nothing to resume: no partial run file");

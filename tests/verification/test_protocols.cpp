@@ -155,7 +155,10 @@ TEST_CASE("a preparation that cannot reach its density ends in one line and leav
   const auto grid = preset_grid("seed000-biaxial65", "pull_grid_dense.h5", "1", "2", {{"clamp-length", "30"}, {"trim-transverse", "back"}});
   const auto lib = ball_library();
   const auto out = (cli_dir() / "pull_dense.h5").string();
-  const Run r = solver(pullout_scene("pull_dense.toml", grid, lib) + " -q -o " + out + " --set protocol.dry_density=2400");
+  const auto vtk = cli_dir() / "pull_dense_vtk";
+  fs::remove_all(vtk);
+  const Run r = solver(pullout_scene("pull_dense.toml", grid, lib) + " -q -o " + out + " --vtk " + vtk.string() +
+                       " --set protocol.dry_density=2400");
   INFO(r.err);
   CHECK(r.code != 0);
   CHECK(lines(r.err) == 1);
@@ -163,6 +166,7 @@ TEST_CASE("a preparation that cannot reach its density ends in one line and leav
   CHECK_FALSE(fs::exists(out));
   CHECK_FALSE(fs::exists(out + ".partial"));
   CHECK_FALSE(fs::exists(out + ".checkpoint"));
+  CHECK_FALSE(fs::exists(vtk)); // its first frames were written, then removed with the folder
 }
 
 TEST_CASE("pullout, reduced: every stage runs, the servo holds, mass is kept, the grid resists", "[verification][protocol]") {
