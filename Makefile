@@ -38,9 +38,13 @@ SHEAR_GRID     = $(if $(filter command line,$(origin GRID)),$(GRID),seed001-biax
 SHEAR_STRESSES = $(if $(filter command line,$(origin STRESSES)),$(STRESSES),50)
 SHEAR_THREADS ?= auto
 SHEAR_SIZE_small = examples/04-direct-shear/scene.toml
+# (paper: a 200 mm layer is poured from ~320 mm, so it falls and compacts for longer than the
+# small one; checkpoints every 0.25 s of simulated time: a stopped run resumes)
 SHEAR_SIZE_paper = examples/04-direct-shear/scene.toml --set protocol.upper_length=300mm \
   --set protocol.lower_length=360mm --set protocol.width=300mm --set protocol.upper_height=200mm \
-  --set protocol.lower_height=200mm --set protocol.d50=16.8mm --set protocol.cu=1.5 --set protocol.shear_distance=30mm
+  --set protocol.lower_height=200mm --set protocol.d50=16.8mm --set protocol.cu=1.5 --set protocol.shear_distance=30mm \
+  --set protocol.deposit_time=0.3s --set protocol.compact_speed=0.5 \
+  --set run.checkpoint_interval=0.25s
 SHEAR_APERTURES_small = 4x3
 SHEAR_APERTURES_paper = 8x7
 # Aperture extension: GRID on the command line applies; otherwise seed 001's 40 mm grid.
