@@ -315,7 +315,7 @@ int run_scene(const Scene& sc, const RunOptions& o) {
     long in_stage = 0;
     for (;;) {
       const double t = e.time - rp.stage_t0;
-      if (t >= s.max_duration - eps * e.dt)
+      if (t >= s.max_duration - eps * e.dt && !(s.extend && t < s.extend_to - eps * e.dt && s.extend(st)))
         break;
       if (s.done && t >= s.min_duration && ++in_stage % 50 == 0 && s.done(st))
         break;
@@ -344,11 +344,11 @@ int run_scene(const Scene& sc, const RunOptions& o) {
         last = now;
         const double el = std::chrono::duration<double>(now - t0).count();
         const double rate = (rp.step - first_step) / el, ts = e.time - rp.stage_t0;
+        const double limit = s.extend && ts > s.max_duration ? s.extend_to : s.max_duration; // extended
         std::cerr << fmt::format("solver: {}step {}, t = {:.4g} s ({:.4g} of up to {:.4g} s in '{}'), "
                                  "{:.0f} steps/s, stage ETA {:.0f} s, unbalanced force ratio {:.3g}, threads {}\n",
                                  nstages > 1 ? fmt::format("stage {}/{}, ", rp.stage + 1, nstages) : "",
-                                 rp.step, e.time, ts, s.max_duration, s.name, rate,
-                                 (s.max_duration - ts) / e.dt / rate, e.unbalanced_force_ratio(), e.threads);
+                                 rp.step, e.time, ts, limit, s.name, rate, (limit - ts) / e.dt / rate, e.unbalanced_force_ratio(), e.threads);
       }
       if (o.stop_after_steps >= 0 && rp.step - first_step >= o.stop_after_steps) {
         discard.armed = false;

@@ -169,6 +169,32 @@ TEST_CASE("a preparation that cannot reach its density ends in one line and leav
   CHECK_FALSE(fs::exists(vtk)); // its first frames were written, then removed with the folder
 }
 
+TEST_CASE("a compaction plate still on its way at the stage's time goes on down to its level", "[protocol]") {
+  // At 0.02 m/s the lid needs more than deposit_time + settle_time (0.35 s) to come down from
+  // the loose pour to its level: before the extension this preparation stopped at 1134 kg/m3,
+  // 51.7 mm, and ended in an error. The run ends after the lower layer (a saved state).
+  const auto grid = preset_grid("seed000-biaxial65", "pull_grid_slow.h5", "1", "2", {{"clamp-length", "30"}, {"trim-transverse", "back"}});
+  const auto lib = ball_library();
+  const auto out = (cli_dir() / "pull_slow.h5").string(), state = (cli_dir() / "pull_slow.state").string();
+  const Run r = solver(pullout_scene("pull_slow.toml", grid, lib) + " -q -o " + out + " --set protocol.compact_speed=0.02" +
+                       " --set run.save_state=" + state + " --set run.save_state_after=lower.compact");
+  INFO(r.err);
+  REQUIRE(r.code == 0);
+  CHECK(report_value(out, "lower.compact.target_reached [-]") == 1);
+  CHECK(report_value(out, "lower.compact.dry_density [kg/m3]") == Approx(1250).epsilon(0.01));
+  // It took longer than the stage's own time (0.35 s at the real density, x10 with the density
+  // scaling of 100), and no longer than it needed: the lid stops at its level.
+  const auto stage = column(out, "stage [-]"), t = column(out, "time [s]");
+  double t0 = -1, t1 = -1;
+  for (size_t k = 0; k < stage.size(); ++k)
+    if (stage[k] == 1) {
+      t0 = t0 < 0 ? t[k] : t0;
+      t1 = t[k];
+    }
+  CHECK(t1 - t0 > 3.5);
+  CHECK(t1 - t0 < 10);
+}
+
 TEST_CASE("pullout, reduced: every stage runs, the servo holds, mass is kept, the grid resists", "[verification][protocol]") {
   const auto grid = preset_grid("seed000-biaxial65", "pull_grid.h5", "1", "2", {{"clamp-length", "30"}, {"trim-transverse", "back"}});
   const auto lib = ball_library();

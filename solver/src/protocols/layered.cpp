@@ -87,6 +87,10 @@ void add_layered_stages(Setup& st, const Layered& l, const SpecimenKeys& k,
   const double z_low = l.level - l.gap, z_up = l.level + l.gap;
   constexpr double pi = 3.14159265358979323846;
   auto area = [=](const V4& lo, const V4& hi) { return l.radius > 0 ? pi * l.radius * l.radius : plan_area(lo, hi); };
+  // The compaction plate's longest way down: from the top of the pour (a layer of height h
+  // poured at porosity0, doubled: the pour grows upwards when the bounding spheres do not fit)
+  // to the floor.
+  auto travel = [=](double h) { return 2 * rho_d * h / k.solid_density / (1 - k.porosity0) + k.grading.dmax(); };
   auto fill_part = [=](Setup& s, const std::string& name, V4 lo, V4 hi, std::uint64_t seed, size_t plate) {
     const double A = area(lo, hi);
     const double solid = rho_d * A * (hi.z - lo.z) / k.solid_density;
@@ -111,7 +115,7 @@ void add_layered_stages(Setup& st, const Layered& l, const SpecimenKeys& k,
   Stage s1 = settle("lower.deposit", k.deposit_time, 0.05, k.ubf);
   s1.enter = [=](Setup& s) { fill_part(s, "lower", lo1, hi1, seed, l.lid); };
   st.stages.push_back(s1);
-  st.stages.push_back(compact("lower.compact", l.lid, 0, area(lo1, hi1), "lower.mass [kg]", k));
+  st.stages.push_back(compact("lower.compact", l.lid, 0, area(lo1, hi1), "lower.mass [kg]", k, travel(hi1.z - lo1.z)));
 
   Stage s3 = settle("upper.deposit", k.deposit_time, 0.05, k.ubf);
   s3.enter = [=](Setup& s) {
@@ -133,7 +137,7 @@ void add_layered_stages(Setup& st, const Layered& l, const SpecimenKeys& k,
     fill_part(s, "upper", lo2, hi2, seed + 7919, l.top_plate);
   };
   st.stages.push_back(s3);
-  st.stages.push_back(compact("upper.compact", l.top_plate, z_up, area(lo2, hi2), "upper.mass [kg]", k));
+  st.stages.push_back(compact("upper.compact", l.top_plate, z_up, area(lo2, hi2), "upper.mass [kg]", k, travel(hi2.z - lo2.z)));
 
   Stage s5 = settle("walls.removed", k.settle_time, 0.05, k.ubf);
   s5.enter = [=](Setup& s) {

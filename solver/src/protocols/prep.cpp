@@ -195,10 +195,11 @@ Stage settle(const std::string& name, double max_t, double min_t, double ubf) {
 }
 
 Stage compact(const std::string& name, size_t wall, double floor_z, double area, const std::string& mass_key,
-              const SpecimenKeys& k) {
+              const SpecimenKeys& k, double travel) {
   Stage s;
   s.name = name;
   s.max_duration = k.deposit_time + k.settle_time;
+  s.extend_to = s.max_duration + travel / k.compact_speed;
   auto target_z = [=](const Setup& st) {
     return k.dry_density > 0 ? floor_z + report_get(st.report, mass_key) / (k.dry_density * area) : -kInf;
   };
@@ -215,6 +216,7 @@ Stage compact(const std::string& name, size_t wall, double floor_z, double area,
     const bool go = k.dry_density > 0 && w.point.z > target_z(st) && stress(st) < k.compact_cap;
     w.velocity = {0, 0, go ? -k.compact_speed : 0.0, 0};
   };
+  s.extend = [=](const Setup& st) { return st.engine.walls[wall].velocity.z < 0; }; // still moving down
   s.done = [=](const Setup& st) {
     const Wall& w = st.engine.walls[wall];
     // The cap only pauses the plate (a dynamic peak relaxes); the stage ends at the target

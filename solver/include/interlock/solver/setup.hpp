@@ -39,6 +39,10 @@ struct Stage {
   std::function<void(Setup&)> enter, leave;
   std::function<void(Setup&, double t)> control; // t: time since the stage began
   std::function<bool(const Setup&)> done;
+  // Past max_duration the stage goes on, up to extend_to, while extend holds (a compaction
+  // plate still on its way to its level).
+  double extend_to = 0;
+  std::function<bool(const Setup&)> extend;
 };
 
 struct Setup {

@@ -52,8 +52,11 @@ Stage settle(const std::string& name, double max_t, double min_t, double ubf);
 // The wall `wall` (normal -z) moves down at `speed` until the aggregate between `floor_z` and it
 // (mass in the report under `mass_key`) reaches `dry_density` over `area`, or its stress reaches
 // `cap`; then holds until equilibrium. Reports density, porosity, coordination and height.
+// Its time (deposit_time + settle_time) is extended while the plate is still moving down above
+// its level, by up to the time it takes to travel `travel` (a tall layer, poured loose, has far
+// to go).
 Stage compact(const std::string& name, size_t wall, double floor_z, double area, const std::string& mass_key,
-              const SpecimenKeys& k);
+              const SpecimenKeys& k, double travel);
 // Density, porosity, coordination number and height of the specimen under `top_z`.
 void report_state(Setup& st, const std::string& prefix, double floor_z, double top_z, double area,
                   double mass, double solid_density);
