@@ -9,6 +9,8 @@
 
 #include <catch2/catch.hpp>
 #include <cmath>
+#include <fstream>
+#include <omp.h>
 
 namespace fs = std::filesystem;
 using Catch::Matchers::Contains;
@@ -159,6 +161,45 @@ TEST_CASE("the auto thread count: a thread more for most of a free core, one les
   CHECK(next_threads(2, 2, 1.7) == 2);  // a little load elsewhere: keep both
   CHECK(next_threads(1, 8, 5.1) == 5);
   CHECK(next_threads(4, 8, 0.2) == 1);
+}
+
+TEST_CASE("the auto thread count under a container's CPU quota: the quota's cores, its usage", "[solver]") {
+  using namespace interlock::solver;
+  // Fake cgroup mounts: the top-level files a container with its own cgroup namespace sees.
+  auto mount = [](const std::string& name, const std::vector<std::pair<std::string, std::string>>& files) {
+    const fs::path d = cli_dir() / ("cgroup-" + name);
+    fs::remove_all(d);
+    for (const auto& [file, text] : files) {
+      fs::create_directories((d / file).parent_path());
+      std::ofstream(d / file) << text;
+    }
+    return d.string();
+  };
+  const std::string v2 = mount("v2", {{"cpu.max", "200000 100000\n"}, {"cpu.stat", "usage_usec 2500000\nuser_usec 2000000\n"}});
+  CHECK(quota_cores(v2) == 2);
+  CHECK(cgroup_usage(v2) == Approx(2.5));
+  CHECK(quota_cores(mount("v2-half", {{"cpu.max", "150000 100000\n"}})) == 1); // whole cores, at least one
+  CHECK(quota_cores(mount("v2-small", {{"cpu.max", "20000 100000\n"}})) == 1);
+  CHECK(quota_cores(mount("v2-none", {{"cpu.max", "max 100000\n"}})) == 0);
+  const std::string v1 = mount("v1", {{"cpu/cpu.cfs_quota_us", "300000\n"}, {"cpu/cpu.cfs_period_us", "100000\n"},
+                                      {"cpuacct/cpuacct.usage", "1500000000\n"}});
+  CHECK(quota_cores(v1) == 3);
+  CHECK(cgroup_usage(v1) == Approx(1.5));
+  CHECK(quota_cores(mount("v1-none", {{"cpu,cpuacct/cpu.cfs_quota_us", "-1\n"}, {"cpu,cpuacct/cpu.cfs_period_us", "100000\n"}})) == 0);
+  const std::string empty = mount("empty", {{"unrelated", "x"}});
+  CHECK(quota_cores(empty) == 0);
+  CHECK(cgroup_usage(empty) < 0);
+  CHECK(quota_cores(mount("garbage", {{"cpu.max", "lots\n"}})) == 0);
+
+  // The share takes the quota's cores (never more than the machine's), none without a quota.
+  const int procs = std::max(1, omp_get_num_procs());
+  CHECK(ThreadShare(2.0, mount("v2-one", {{"cpu.max", "100000 100000\n"}, {"cpu.stat", "usage_usec 0\n"}})).cores() == 1);
+  CHECK(ThreadShare(2.0, v2).cores() == std::min(procs, 2));
+  CHECK(ThreadShare(2.0, empty).cores() == procs);
+  // A quota without a readable usage: no measuring (the host's /proc/stat would mislead), all its cores.
+  const ThreadShare blind(2.0, mount("v2-blind", {{"cpu.max", "100000 100000\n"}}));
+  CHECK(blind.threads() == 1);
+  CHECK(blind.cores() == 1);
 }
 
 TEST_CASE("bad scenes: one line naming the key, non-zero exit, no run file", "[solver][errors]") {
