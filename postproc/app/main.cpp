@@ -62,6 +62,9 @@ int main(int argc, char** argv) {
       s->add_option("--x", o.x_series, "series on the x axis")->required();
       s->add_option("--y", o.y_series, "series on the y axis")->required();
       s->add_option("--stage", o.stage, "only the rows of this stage of a protocol run (e.g. shear, pull)");
+    } else if (n != "report") {
+      s->add_option("--stage", o.stage,
+                    "a protocol run's stage (e.g. shear, pull): measured from the frame that opens it to the one that closes it");
     }
   }
   diagnose::DiagnoseOptions dx;

@@ -26,18 +26,80 @@ std::string out(const Options& o, const std::string& name) {
   return (std::filesystem::path(o.out_dir) / name).string();
 }
 
-size_t pick_frame(const RunFile& r, const Options& o) {
+// The index of stage `name` in a protocol run's series; throws naming the stages it has.
+double stage_index(const Series& s, const std::string& name) {
+  const auto it = std::find(s.stages.begin(), s.stages.end(), name);
+  if (it == s.stages.end()) {
+    std::string known;
+    for (const auto& n : s.stages)
+      known += (known.empty() ? "" : ", ") + n;
+    fail("command line", "--stage", name,
+         s.stages.empty() ? "the run has no stages (plain scenes have none)" : "no such stage (the run has: " + known + ")");
+  }
+  return static_cast<double>(it - s.stages.begin());
+}
+
+// The frames an analysis compares: the reference (what displacements and strains are measured
+// from) and the measured one. Without --stage: frame 0 and --frame / --time / the last. With
+// --stage NAME: the frame that opens the stage (the one that closed the stage before it; every
+// stage of a protocol run ends with a frame) and, unless --frame / --time say otherwise, the one
+// that closes it.
+struct Span {
+  size_t ref = 0, at = 0;
+};
+Span pick_span(const RunFile& r, const Options& o) {
   if (r.frames() == 0)
     fail(r.path(), "the run has no frames");
+  Span sp;
+  sp.at = r.frames() - 1;
+  if (!o.stage.empty()) {
+    const Series s = r.series();
+    const double idx = stage_index(s, o.stage);
+    const auto stage = s.column("stage [-]", r.path()), time = s.column("time", r.path());
+    double t0 = NAN, t1 = NAN;
+    for (size_t q = 0; q < stage.size(); ++q)
+      if (stage[q] == idx) {
+        t0 = std::isnan(t0) ? time[q] : t0;
+        t1 = time[q];
+      }
+    if (std::isnan(t0))
+      fail(r.path(), "stage", o.stage, "the stage logged no rows");
+    const double eps = 1e-9 * std::max(1.0, std::abs(t1));
+    for (size_t k = 0; k < r.frames() && r.frame_time(k) <= t0 + eps; ++k)
+      sp.ref = k;
+    for (size_t k = r.frames(); k-- > sp.ref;)
+      if (r.frame_time(k) >= t1 - eps)
+        sp.at = k;
+  }
   if (o.time >= 0)
-    return r.frame_at(o.time);
+    sp.at = r.frame_at(o.time);
   if (o.frame >= 0) {
     if (static_cast<size_t>(o.frame) >= r.frames())
       fail(r.path(), "--frame", std::to_string(o.frame),
            "no such frame (the run has " + std::to_string(r.frames()) + ")");
-    return static_cast<size_t>(o.frame);
+    sp.at = static_cast<size_t>(o.frame);
   }
-  return r.frames() - 1;
+  if (sp.at < sp.ref)
+    fail("command line", "--frame/--time", fmt::format("frame {} (t = {:g} s)", sp.at, r.frame_time(sp.at)),
+         fmt::format("before the stage's first frame {} (t = {:g} s)", sp.ref, r.frame_time(sp.ref)));
+  return sp;
+}
+size_t pick_frame(const RunFile& r, const Options& o) { return pick_span(r, o).at; }
+
+// The reference frame, with the grid's spheres in it (a protocol inserts its grid during the
+// preparation: frame 0 may not hold it yet).
+Frame grid_reference(const RunFile& r, const GridTags& g, size_t ref) {
+  Frame f = r.frame(ref);
+  if (static_cast<size_t>(g.first_id) + g.tags.size() > f.pos.size())
+    fail(r.path(), "frame", std::to_string(ref),
+         fmt::format("holds no grid '{}' yet (t = {:g} s): measure from a later stage with --stage", g.name, f.time));
+  return f;
+}
+
+// What a table's first comment says of the frames compared.
+std::string span_text(const RunFile& r, const Span& sp) {
+  return fmt::format("frame {} at t = {:g} s against frame {} at t = {:g} s", sp.at, r.frame_time(sp.at), sp.ref,
+                     r.frame_time(sp.ref));
 }
 
 Family family_of(const std::string& s) {
@@ -56,11 +118,12 @@ void emit(std::vector<std::string>& w, const std::string& p) { w.push_back(p); }
 
 void run_rib_strain(const RunFile& r, const Options& o, std::vector<std::string>& w) {
   const GridTags g = r.grid(o.grid);
-  const size_t k = pick_frame(r, o);
-  const auto rows = rib_strain(g, r.frame(0), r.frame(k), family_of(o.family));
+  const Span sp = pick_span(r, o);
+  const size_t k = sp.at;
+  const auto rows = rib_strain(g, grid_reference(r, g, sp.ref), r.frame(k), family_of(o.family));
   Table t;
   t.header = {"rib [-]", "x0 [m]", "u [-]", "strain [-]", "edge [-]"};
-  t.comments = {fmt::format("frame {} at t = {:g} s; local strain of along-rib bonds, {} ribs", k, r.frame_time(k), o.family)};
+  t.comments = {fmt::format("{}; local strain of along-rib bonds, {} ribs", span_text(r, sp), o.family)};
   for (const auto& x : rows)
     t.rows.push_back({static_cast<double>(x.rib), x.x0, x.u, x.strain, x.place == "edge" ? 1.0 : 0.0});
   const auto csv = out(o, "rib_strain.csv");
@@ -74,11 +137,12 @@ void run_rib_strain(const RunFile& r, const Options& o, std::vector<std::string>
 
 void run_junction_strain(const RunFile& r, const Options& o, std::vector<std::string>& w) {
   const GridTags g = r.grid(o.grid);
-  const size_t k = pick_frame(r, o);
-  const auto rows = junction_strain(g, r.frame(0), r.frame(k), family_of(o.family));
+  const Span sp = pick_span(r, o);
+  const size_t k = sp.at;
+  const auto rows = junction_strain(g, grid_reference(r, g, sp.ref), r.frame(k), family_of(o.family));
   Table t;
   t.header = {"line [-]", "x0 [m]", "strain [-]"};
-  t.comments = {fmt::format("frame {} at t = {:g} s; mean strain between junctions", k, r.frame_time(k))};
+  t.comments = {span_text(r, sp) + "; mean strain between junctions"};
   for (const auto& x : rows)
     t.rows.push_back({static_cast<double>(x.line), x.x0, x.strain});
   const auto csv = out(o, "junction_strain.csv");
@@ -91,12 +155,13 @@ void run_junction_strain(const RunFile& r, const Options& o, std::vector<std::st
 
 void run_rib_rotation(const RunFile& r, const Options& o, std::vector<std::string>& w) {
   const GridTags g = r.grid(o.grid);
-  const size_t k = pick_frame(r, o);
-  const auto rows = rib_rotation(g, r.frame(0), r.frame(k));
+  const Span sp = pick_span(r, o);
+  const size_t k = sp.at;
+  const auto rows = rib_rotation(g, grid_reference(r, g, sp.ref), r.frame(k));
   Table t;
   t.header = {"rib [-]", "family [-]", "x0 [m]", "y0 [m]", "in_plane_rotation [deg]",
               "out_of_plane_rotation [deg]", "bending_deflection [m]"};
-  t.comments = {fmt::format("frame {} at t = {:g} s; family 1 MD, 2 CMD, 3 diagA, 4 diagB", k, r.frame_time(k))};
+  t.comments = {span_text(r, sp) + "; family 1 MD, 2 CMD, 3 diagA, 4 diagB"};
   for (const auto& x : rows)
     t.rows.push_back({static_cast<double>(x.rib), static_cast<double>(x.family), x.x0, x.y0,
                       x.in_plane_deg, x.out_of_plane_deg, x.deflection});
@@ -129,12 +194,13 @@ void run_roses(const RunFile& r, const Options& o, std::vector<std::string>& w) 
 }
 
 void run_shear_band(const RunFile& r, const Options& o, std::vector<std::string>& w) {
-  const size_t k = pick_frame(r, o);
-  const Frame f0 = r.frame(0), f = r.frame(k);
+  const Span sp = pick_span(r, o);
+  const size_t k = sp.at;
+  const Frame f0 = r.frame(sp.ref), f = r.frame(k);
   BandInput in;
   double gz = 0, d = 0;
   int ng = 0, nd = 0;
-  for (size_t i = 0; i < f.pos.size(); ++i) {
+  for (size_t i = 0; i < f0.pos.size(); ++i) { // spheres come later, never go: f0's are f's first
     if (f.flags[i] & 2) {
       gz += f0.pos[i][2];
       ++ng;
@@ -160,7 +226,7 @@ void run_shear_band(const RunFile& r, const Options& o, std::vector<std::string>
   const double d50 = o.d50 > 0 ? o.d50 : (nd ? d / nd : 1);
   Table t;
   t.header = {"z [" + o.unit + "]", "mean_dx [" + o.unit + "]"};
-  t.comments = {fmt::format("frame {} at t = {:g} s; threshold {:g} 1/{}; grid at {:.4g} {}", k, r.frame_time(k), o.threshold, o.unit, b.grid_z, o.unit),
+  t.comments = {fmt::format("{}; threshold {:g} 1/{}; grid at {:.4g} {}", span_text(r, sp), o.threshold, o.unit, b.grid_z, o.unit),
                 fmt::format("band: lower {:.4g}, upper {:.4g}, thickness {:.4g} {} = {:.3f} D50 "
                             "(upper part {:.4g} = {:.3f} D50, lower part {:.4g} = {:.3f} D50; D50 {:.4g} {})",
                             b.lower, b.upper, b.thickness, o.unit, b.thickness * s / d50, b.upper_part,
@@ -204,14 +270,18 @@ void run_resistance(const RunFile& r, const Options& o, std::vector<std::string>
   t.header = {"time [s]", "PR_g [N]", "FR_gs [N]", "FR_s [N]", "total [N]", "PR_g_share [-]",
               "FR_gs_share [-]", "FR_s_share [-]"};
   t.comments = {fmt::format("shear along +x; forces on the grid; alpha_c = {:g} deg; transverse ribs = CMD", o.alpha_c_deg)};
+  // Over the stage's frames with --stage, else over every frame that holds the grid.
+  const Span sp = o.stage.empty() ? Span{0, r.frames() - 1} : pick_span(r, o);
+  if (!o.stage.empty())
+    grid_reference(r, g, sp.ref);
   std::vector<char> rib;
-  for (size_t k = 0; k < r.frames(); ++k) {
+  for (size_t k = sp.ref; k <= sp.at && k < r.frames(); ++k) {
     const Frame f = r.frame(k);
-    if (rib.empty()) {
-      rib.assign(f.pos.size(), 0);
-      for (size_t i = 0; i < g.tags.size(); ++i)
-        rib[g.first_id + i] = g.tags[i].kind == ElementKind::Rib && g.tags[i].family == Family::CMD;
-    }
+    if (static_cast<size_t>(g.first_id) + g.tags.size() > f.pos.size())
+      continue; // not inserted yet
+    rib.assign(f.pos.size(), 0);
+    for (size_t i = 0; i < g.tags.size(); ++i)
+      rib[g.first_id + i] = g.tags[i].kind == ElementKind::Rib && g.tags[i].family == Family::CMD;
     size_t row = 0;
     double best = 1e300;
     for (size_t q = 0; q < time.size(); ++q)
@@ -224,6 +294,8 @@ void run_resistance(const RunFile& r, const Options& o, std::vector<std::string>
     const double tot = x.total != 0 ? x.total : 1;
     t.rows.push_back({f.time, x.pr_g, x.fr_gs, x.fr_s, x.total, x.pr_g / tot, x.fr_gs / tot, x.fr_s / tot});
   }
+  if (t.rows.empty())
+    fail(r.path(), "no frame holds the grid '" + g.name + "'");
   const auto csv = out(o, "resistance.csv");
   write_csv(csv, t);
   emit(w, csv);
@@ -234,9 +306,10 @@ void run_resistance(const RunFile& r, const Options& o, std::vector<std::string>
 }
 
 void run_fields(const RunFile& r, const Options& o, std::vector<std::string>& w) {
-  const size_t k = pick_frame(r, o);
+  const Span sp = pick_span(r, o);
+  const size_t k = sp.at;
   if (o.field == "section") {
-    const auto rows = section_displacement(r.frame(0), r.frame(k), o.section_y, o.section_half);
+    const auto rows = section_displacement(r.frame(sp.ref), r.frame(k), o.section_y, o.section_half);
     Table t;
     t.header = {"id [-]", "x [m]", "z [m]", "dx [m]", "dz [m]", "rotation_y [rad]"};
     for (const auto& x : rows)
@@ -262,8 +335,8 @@ void run_fields(const RunFile& r, const Options& o, std::vector<std::string>& w)
   } else if (o.field == "plate") {
     Table t;
     t.header = {"time [s]", "settlement [m]", "tilt [deg]"};
-    const Frame f0 = r.frame(0);
-    for (size_t q = 0; q < r.frames(); ++q) {
+    const Frame f0 = r.frame(sp.ref);
+    for (size_t q = sp.ref; q <= (o.stage.empty() ? r.frames() - 1 : sp.at); ++q) {
       const auto m = plate_motion(f0, r.frame(q), o.plate_body);
       t.rows.push_back({r.frame_time(q), m.settlement, m.tilt_deg});
     }
@@ -293,15 +366,7 @@ void run_curves(const RunFile& r, const Options& o, std::vector<std::string>& w)
   std::vector<double> stage;
   double keep = -1;
   if (!o.stage.empty()) {
-    const auto it = std::find(s.stages.begin(), s.stages.end(), o.stage);
-    if (it == s.stages.end()) {
-      std::string known;
-      for (const auto& n : s.stages)
-        known += (known.empty() ? "" : ", ") + n;
-      fail("command line", "--stage", o.stage,
-           s.stages.empty() ? "the run has no stages (plain scenes have none)" : "no such stage (the run has: " + known + ")");
-    }
-    keep = static_cast<double>(it - s.stages.begin());
+    keep = stage_index(s, o.stage);
     stage = s.column("stage [-]", r.path());
   }
   for (size_t k = 0; k < x.size(); ++k)

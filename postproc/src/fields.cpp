@@ -10,10 +10,10 @@
 namespace interlock::postproc {
 
 std::vector<SectionRow> section_displacement(const Frame& f0, const Frame& f, double y0, double half) {
-  if (f0.pos.size() != f.pos.size())
-    fail("fields", "the frames hold different numbers of spheres");
+  if (f0.pos.size() > f.pos.size())
+    fail("fields", "the reference frame holds more spheres than the measured one (spheres never go: is it a later frame?)");
   std::vector<SectionRow> out;
-  for (size_t i = 0; i < f.pos.size(); ++i) {
+  for (size_t i = 0; i < f0.pos.size(); ++i) { // spheres added after the reference are left out
     if (std::abs(f0.pos[i][1] - y0) > half)
       continue;
     out.push_back({static_cast<int>(i), f0.pos[i][0], f0.pos[i][2], f.pos[i][0] - f0.pos[i][0],

@@ -169,6 +169,12 @@ void write_run_file(const std::string& path, const std::vector<Frame>& frames, c
     for (const auto& n : s.names)
       names += (names.empty() ? "" : "\n") + n;
     f.attr("/series", "names", names);
+    if (!s.stages.empty()) {
+      std::string stages;
+      for (const auto& n : s.stages)
+        stages += (stages.empty() ? "" : "\n") + n;
+      f.attr("/series", "stages", stages);
+    }
     f.write("/series/values", s.values, std::max<size_t>(1, s.names.size()));
     for (size_t k = 0; k < frames.size(); ++k)
       write_run_frame(f, static_cast<long>(k), frames[k]);

@@ -17,6 +17,7 @@
 #include <cmath>
 #include <map>
 #include <random>
+#include <sstream>
 
 using namespace interlock;
 using namespace interlock::postproc;
@@ -282,6 +283,103 @@ TEST_CASE("postproc command line: a synthetic run, every analysis writes its fil
   const Run g = run_tool(P, "rib-strain " + bare + o);
   CHECK(g.code != 0);
   CHECK_THAT(g.err, Contains("no grid tags"));
+}
+
+TEST_CASE("postproc --stage on a protocol-like run: measured over the stage, a grid inserted later",
+          "[postproc][cli]") {
+  // Frame 0: 200 aggregate spheres, no grid yet; frame 1 closes stage "prep" (the aggregate
+  // shifted 50 mm along x, the grid inserted after it, ids 200...); frame 2 closes stage "shear"
+  // (the aggregate above z = 0.1 m sheared by up to 10 mm, the grid stretched 1 % along x).
+  const Specimen s = small_grid();
+  const int na = 200;
+  std::vector<Frame> frames(3);
+  for (int q = 0; q < 3; ++q) {
+    for (int k = 0; k < na; ++k) {
+      const double z = 0.002 * k;
+      const double shear = q < 2 ? 0.0 : z < 0.1 ? 0.0 : z > 0.3 ? 0.01 : 0.01 * (z - 0.1) / 0.2;
+      frames[q].pos.push_back({0.01 * (k % 10) + (q > 0 ? 0.05 : 0.0) + shear, 0.05, z});
+      frames[q].radius.push_back(0.002);
+      frames[q].flags.push_back(0);
+    }
+    if (q > 0) {
+      Frame g = grid_frame(s, [&](const Vec3& p) { return q < 2 ? p : Vec3{p[0] * 1.01, p[1], p[2]}; });
+      frames[q].pos.insert(frames[q].pos.end(), g.pos.begin(), g.pos.end());
+      frames[q].radius.insert(frames[q].radius.end(), g.radius.begin(), g.radius.end());
+      frames[q].flags.insert(frames[q].flags.end(), g.flags.begin(), g.flags.end());
+      for (auto b : g.bids)
+        frames[q].bids.push_back({b[0] + na, b[1] + na});
+      frames[q].bclass = g.bclass, frames[q].bbroken = g.bbroken, frames[q].bstrain = g.bstrain, frames[q].bfn = g.bfn;
+    }
+    frames[q].time = q;
+    frames[q].wpoint = {{0, 0, 0}};
+    frames[q].wforce = {{0, 0, 0}};
+  }
+  GridTags tags = tags_of(s);
+  tags.first_id = na;
+  Series se;
+  se.names = {"time [s]", "stage [-]", "box.fx [N]", "grid.g.clamp_fx [N]"};
+  se.stages = {"prep", "shear"};
+  se.values = {0, 0, 0, 0, 0.5, 0, 0, 0, 1, 0, 0, 0, 1.5, 1, 6, 2, 2, 1, 12, 4};
+  const auto dir = cli_dir() / "pp-stage";
+  const auto run = (cli_dir() / "staged_run.h5").string();
+  write_run_file(run, frames, se, {tags}, {"agg"});
+  const std::string P = POSTPROC_EXE, o = " -q -o " + dir.string();
+  auto column = [&](const std::string& file, size_t c) {
+    std::vector<double> v;
+    std::istringstream in(slurp(dir / file));
+    for (std::string l; std::getline(in, l);) {
+      if (l.empty() || l[0] == '#' || !std::isdigit(static_cast<unsigned char>(l[0])) && l[0] != '-')
+        continue;
+      std::istringstream row(l);
+      std::string x;
+      for (size_t k = 0; k <= c && std::getline(row, x, ','); ++k)
+        if (k == c)
+          v.push_back(std::stod(x));
+    }
+    return v;
+  };
+
+  // The shear band over the shear stage: the profile runs from 0 (below) to 10 mm (above), the
+  // preparation's 50 mm left out; measured from frame 0 it would carry them.
+  REQUIRE(run_tool(P, "shear-band " + run + o + " --stage shear --slice 10mm --grid-z 0.2 --threshold 0.001").code == 0);
+  const auto dx = column("shear_band.csv", 1);
+  REQUIRE(dx.size() > 10);
+  CHECK(*std::min_element(dx.begin(), dx.end()) == Approx(0).margin(1e-9));
+  CHECK(*std::max_element(dx.begin(), dx.end()) == Approx(10).margin(0.2));
+  CHECK_THAT(slurp(dir / "shear_band.csv"), Contains("against frame 1 at t = 1 s"));
+  REQUIRE(run_tool(P, "shear-band " + run + o + " --slice 10mm --grid-z 0.2 --threshold 0.001").code == 0);
+  const auto dx0 = column("shear_band.csv", 1);
+  CHECK(*std::min_element(dx0.begin(), dx0.end()) == Approx(50).margin(1e-6));
+
+  // The grid's strain over the stage: 1 % along MD; from frame 0 (no grid yet) a clear refusal.
+  REQUIRE(run_tool(P, "rib-strain " + run + o + " --stage shear").code == 0);
+  for (double e : column("rib_strain.csv", 3))
+    CHECK(e == Approx(0.01).margin(1e-9));
+  const Run early = run_tool(P, "rib-strain " + run + o);
+  CHECK(early.code != 0);
+  CHECK(lines(early.err) == 1);
+  CHECK_THAT(early.err, Contains("frame") && Contains("no grid 'g' yet") && Contains("--stage"));
+
+  // Resistance over the stage's frames (1 and 2); without --stage over the frames that hold the grid.
+  REQUIRE(run_tool(P, "resistance " + run + o + " --stage shear --total-series box.fx").code == 0);
+  CHECK(column("resistance.csv", 0) == std::vector<double>{1, 2});
+  CHECK(column("resistance.csv", 4) == std::vector<double>{0, 12});
+  REQUIRE(run_tool(P, "resistance " + run + o + " --total-series box.fx").code == 0);
+  CHECK(column("resistance.csv", 0) == std::vector<double>{1, 2});
+
+  // Bad stages and frames: one line naming them.
+  const std::pair<std::string, std::string> bad[] = {
+      {"shear-band " + run + " --stage nosuch", "nosuch"},
+      {"shear-band " + run + " --stage nosuch", "prep, shear"},
+      {"rib-strain " + run + " --stage shear --frame 0", "before the stage's first frame 1"},
+  };
+  for (const auto& [args, expect] : bad) {
+    const Run r = run_tool(P, args + o);
+    INFO(args << " -> " << r.err);
+    CHECK(r.code != 0);
+    CHECK(lines(r.err) == 1);
+    CHECK_THAT(r.err, Contains(expect));
+  }
 }
 
 TEST_CASE("fields: displacement and rotation on a section plane, wall force against height",
