@@ -47,6 +47,10 @@ SHEAR_SIZE_paper = examples/04-direct-shear/scene.toml --set protocol.upper_leng
   --set run.checkpoint_interval=0.25s
 SHEAR_APERTURES_small = 4x3
 SHEAR_APERTURES_paper = 8x7
+# The shear band (postproc shear-band): edges above and below the shear plane (the lower box's
+# height), mean displacements in slices of half a D50 (thinner slices are noise to the curvature).
+SHEAR_BAND_small = --grid-z 100mm --d50 20mm --slice 10mm
+SHEAR_BAND_paper = --grid-z 200mm --d50 16.8mm --slice 8.4mm
 # Aperture extension: GRID on the command line applies; otherwise seed 001's 40 mm grid.
 EXT_GRID = $(if $(filter command line,$(origin GRID)),$(GRID),seed001-biaxial40)
 EXT_SIZE_small = --set run.density_scaling=1e4
@@ -169,6 +173,8 @@ $(OUT)/pullout/%kPa/report.csv: $(OUT)/pullout/inputs.stamp
 	  --set protocol.normal_stress=$*kPa --set protocol.seed=$(SEED) --threads $(PULL_THREADS) --vtk $(OUT)/pullout/$*kPa/vtk
 	$(BUILD)/postproc/postproc curves $(OUT)/pullout/$*kPa/run.h5 --stage pull --x pullout.displacement --y pullout.force_per_m \
 	  -o $(OUT)/pullout/$*kPa -q
+	$(BUILD)/postproc/postproc rib-strain $(OUT)/pullout/$*kPa/run.h5 --stage pull -o $(OUT)/pullout/$*kPa -q
+	$(BUILD)/postproc/postproc junction-strain $(OUT)/pullout/$*kPa/run.h5 --stage pull -o $(OUT)/pullout/$*kPa -q
 	$(BUILD)/postproc/postproc report $(OUT)/pullout/$*kPa/run.h5 -o $(OUT)/pullout/$*kPa -q
 
 # Direct shear, the aggregate alone (soil-*) and the grid-aggregate interface (grid-*) at each
@@ -200,6 +206,10 @@ shear-run:
 	mv $(RUN)/curve.csv $(RUN)/stress.csv && mv $(RUN)/curve.png $(RUN)/stress.png
 	$(BUILD)/postproc/postproc curves $(RUN)/run.h5 --stage shear --x shear.displacement --y shear.vertical -o $(RUN) -q
 	mv $(RUN)/curve.csv $(RUN)/vertical.csv && mv $(RUN)/curve.png $(RUN)/vertical.png
+	$(BUILD)/postproc/postproc shear-band $(RUN)/run.h5 --stage shear $(SHEAR_BAND_$(SIZE)) -o $(RUN) -q
+	$(BUILD)/postproc/postproc roses $(RUN)/run.h5 --stage shear -o $(RUN) -q
+	$(if $(EXTRA),,$(BUILD)/postproc/postproc resistance $(RUN)/run.h5 --stage shear --total-series shear.force \
+	  --clamp-series grid.clamp_force -o $(RUN) -q)
 	$(BUILD)/postproc/postproc report $(RUN)/run.h5 -o $(RUN) -q
 
 # Pullout in ballast, one run per grid (independent jobs under make -j2), then the comparison.

@@ -306,6 +306,8 @@ int run_scene(const Scene& sc, const RunOptions& o) {
         s.enter(st);
       rp.stage_t0 = e.time;
       rp.stage_entered = true;
+      if (s.frame_interval > 0)
+        rp.next_frame = e.time; // its frames counted from its start
       if (rp.step == 0 && rp.frames == 0)
         frame();
       if (!o.quiet && nstages > 1)
@@ -327,7 +329,8 @@ int run_scene(const Scene& sc, const RunOptions& o) {
         row();
         rp.next_series = e.time + st.series_dt;
       }
-      if (st.frame_dt > 0 && e.time >= rp.next_frame + st.frame_dt - eps * e.dt) {
+      const double frame_dt = s.frame_interval > 0 ? s.frame_interval : st.frame_dt;
+      if (frame_dt > 0 && e.time >= rp.next_frame + frame_dt - eps * e.dt) {
         frame();
         rp.next_frame = e.time;
       }

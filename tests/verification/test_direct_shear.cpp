@@ -6,6 +6,8 @@
 
 #include <catch2/catch.hpp>
 #include <cmath>
+#include <fstream>
+#include <sstream>
 
 namespace fs = std::filesystem;
 using Catch::Matchers::Contains;
@@ -17,7 +19,8 @@ TEST_CASE("direct shear, reduced: the aggregate alone and with a grid, every sta
     INFO((reinforced ? "with the grid" : "aggregate alone"));
     const auto out = (cli_dir() / (reinforced ? "shear_grid_run.h5" : "shear_soil_run.h5")).string();
     const Run r = solver(shear_scene(reinforced ? "shear_g.toml" : "shear_s.toml", grid, lib,
-                                     reinforced ? "" : "grid = \"none\"\n") + " -q -o " + out);
+                                     std::string(reinforced ? "" : "grid = \"none\"\n") + "shear_frames = \"0.5 mm\"\n") +
+                         " -q -o " + out);
     INFO(r.err);
     REQUIRE(r.code == 0);
     REQUIRE(fs::exists(out));
@@ -54,6 +57,46 @@ TEST_CASE("direct shear, reduced: the aggregate alone and with a grid, every sta
       CHECK(gmean == 0);
     CHECK(report_value(out, "shear.peak_stress [Pa]") > 0);
     check_clumps_inside(out, -0.01, 0.13, 0.05, 0.2);
+
+    // postproc over the shear stage: a frame every 0.5 mm of shear (the frame opening the stage,
+    // four on the way, the one closing it); the band's displacement profile runs from the lower
+    // box's 2 mm at the bottom to almost nothing at the top; with the grid, the resistance
+    // components over those frames, the total positive at the end.
+    const auto pp = cli_dir() / (reinforced ? "shear_grid_pp" : "shear_soil_pp");
+    fs::remove_all(pp);
+    const std::string P = POSTPROC_EXE, o = " -q -o " + pp.string();
+    const Run band = run_tool(P, "shear-band " + out + " --stage shear --grid-z 50mm --slice 10mm --threshold 0.001" + o);
+    INFO(band.err);
+    REQUIRE(band.code == 0);
+    std::vector<double> dx;
+    {
+      std::ifstream f(pp / "shear_band.csv");
+      for (std::string l; std::getline(f, l);)
+        if (!l.empty() && std::isdigit(static_cast<unsigned char>(l[0])))
+          dx.push_back(std::stod(l.substr(l.find(',') + 1)));
+    }
+    REQUIRE(dx.size() >= 8);
+    CHECK(dx.front() == Approx(2).margin(0.2));
+    CHECK(std::abs(dx.back()) < 0.5);
+    if (reinforced) {
+      const Run res = run_tool(P, "resistance " + out + " --stage shear --total-series shear.force --clamp-series grid.clamp_force" + o);
+      INFO(res.err);
+      REQUIRE(res.code == 0);
+      std::vector<std::vector<double>> rows;
+      std::ifstream f(pp / "resistance.csv");
+      for (std::string l; std::getline(f, l);) {
+        if (l.empty() || !std::isdigit(static_cast<unsigned char>(l[0])))
+          continue;
+        std::vector<double> v;
+        std::stringstream in(l);
+        for (std::string x; std::getline(in, x, ',');)
+          v.push_back(std::stod(x));
+        rows.push_back(v);
+      }
+      REQUIRE(rows.size() == 6);
+      CHECK(rows.back()[4] > 0);
+      CHECK(rows.back()[1] + rows.back()[2] + rows.back()[3] == Approx(rows.back()[4]));
+    }
   }
 }
 

@@ -6,7 +6,10 @@
 #include "run_helpers.hpp"
 
 #include <catch2/catch.hpp>
+#include <algorithm>
 #include <cmath>
+#include <fstream>
+#include <sstream>
 
 namespace fs = std::filesystem;
 using Catch::Matchers::Contains;
@@ -252,6 +255,49 @@ TEST_CASE("pullout, reduced: every stage runs, the servo holds, mass is kept, th
     }
   // Mass conserved: every clump placed is still inside the box.
   check_clumps_inside(out, 0, 0.12, 0.075, 0.2);
+  // The grid's strain over the pull (postproc from the frame that opens it): the clamped ribs
+  // (out of the box, x < 0) move rigidly, so their bonds keep their length; those in the box
+  // strain by small amounts (this 1 mm pull: |strain| ~1e-4, bending included) — a wrong
+  // reference frame would give strains of order one. From frame 0 (no grid yet) it is refused.
+  const auto pp = cli_dir() / "pull_pp";
+  const std::string P = POSTPROC_EXE, o = " -q -o " + pp.string();
+  const Run rs = run_tool(P, "rib-strain " + out + " --stage pull" + o);
+  INFO(rs.err);
+  REQUIRE(rs.code == 0);
+  std::vector<double> x0, strain;
+  {
+    std::ifstream in(pp / "rib_strain.csv");
+    for (std::string l; std::getline(in, l);) {
+      if (l.empty() || !(std::isdigit(static_cast<unsigned char>(l[0])) || l[0] == '-'))
+        continue;
+      std::stringstream row(l);
+      std::string c[4];
+      for (auto& x : c)
+        std::getline(row, x, ',');
+      x0.push_back(std::stod(c[1]));
+      strain.push_back(std::stod(c[3]));
+    }
+  }
+  REQUIRE(strain.size() > 5);
+  int clamped = 0, inside = 0;
+  double most = 0;
+  for (size_t k = 0; k < strain.size(); ++k) {
+    CHECK(std::abs(strain[k]) < 0.01);
+    if (x0[k] < -2e-3) {
+      CHECK(std::abs(strain[k]) < 1e-9);
+      ++clamped;
+    } else if (x0[k] > 2e-3) {
+      most = std::max(most, std::abs(strain[k]));
+      ++inside;
+    }
+  }
+  CHECK(clamped > 0);
+  CHECK(inside > 0);
+  CHECK(most > 1e-6);
+  CHECK(run_tool(P, "junction-strain " + out + " --stage pull" + o).code == 0);
+  const Run early = run_tool(P, "rib-strain " + out + o);
+  CHECK(early.code != 0);
+  CHECK_THAT(early.err, Contains("no grid"));
 }
 
 TEST_CASE("pullout: a grid that does not fit the box, or does not reach out of it, is refused", "[protocol][errors]") {

@@ -49,6 +49,9 @@ void declare_direct_shear(ParamSet& p) {
   p.real("ramp", "1", Dim::Length, "mm", 0, kInf, false, "the rate rises linearly from zero over this displacement");
   p.real("shear_distance", "30", Dim::Length, "mm", 0, kInf, true,
          "lower box displacement at the end (seed 001: 30 mm); at most (lower - upper length) / 2");
+  p.real("shear_frames", "0", Dim::Length, "mm", 0, kInf, false,
+         "a frame every this much shear displacement at the constant rate (0: the run's frame_interval): "
+         "what postproc's shear-band, resistance and roses read over the shear");
   p.real("peak_window", "1", Dim::Length, "mm", 0, kInf, false,
          "the peak is taken on the shear force averaged (exponentially) over this displacement; the "
          "displacement at the peak is corrected for the average's lag");
@@ -161,6 +164,7 @@ void build_direct_shear(Setup& st, const Scene& sc) {
   Stage sh;
   sh.name = "shear";
   sh.max_duration = t_ramp + (dist - std::min(ramp, dist)) / v;
+  sh.frame_interval = p.get_real("shear_frames") / v;
   sh.enter = [=](Setup& s) { report_set(s.report, "shear.smoothed_force [N]", 0); };
   sh.control = [=](Setup& s, double t) {
     const V4 u{ramp_speed(v, t_ramp, t + s.engine.dt), 0, 0, 0};

@@ -9,7 +9,7 @@ namespace {
 constexpr const char* kPulloutTestKeys =
     "normal_stress servo_gain servo_max_speed stress_tolerance pull_rate ramp pull_distance pull_mass_scaling";
 constexpr const char* kShearTestKeys =
-    "normal_stress servo_gain servo_max_speed stress_tolerance shear_rate ramp shear_distance peak_window";
+    "normal_stress servo_gain servo_max_speed stress_tolerance shear_rate ramp shear_distance peak_window shear_frames";
 } // namespace
 
 const std::vector<Protocol>& protocols() {

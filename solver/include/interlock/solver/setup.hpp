@@ -43,6 +43,9 @@ struct Stage {
   // plate still on its way to its level).
   double extend_to = 0;
   std::function<bool(const Setup&)> extend;
+  // Frames every this much simulated time within the stage, counted from its start (0: the
+  // run's frame_interval); the stage ends with a frame either way.
+  double frame_interval = 0;
 };
 
 struct Setup {
