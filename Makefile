@@ -207,7 +207,7 @@ shear-run:
 	$(BUILD)/postproc/postproc curves $(RUN)/run.h5 --stage shear --x shear.displacement --y shear.vertical -o $(RUN) -q
 	mv $(RUN)/curve.csv $(RUN)/vertical.csv && mv $(RUN)/curve.png $(RUN)/vertical.png
 	$(BUILD)/postproc/postproc shear-band $(RUN)/run.h5 --stage shear $(SHEAR_BAND_$(SIZE)) -o $(RUN) -q
-	$(BUILD)/postproc/postproc roses $(RUN)/run.h5 --stage shear -o $(RUN) -q
+	$(BUILD)/postproc/postproc roses $(RUN)/run.h5 --stage shear --contacts aggregate -o $(RUN) -q
 	$(if $(EXTRA),,$(BUILD)/postproc/postproc resistance $(RUN)/run.h5 --stage shear --total-series shear.force \
 	  --clamp-series grid.clamp_force -o $(RUN) -q)
 	$(BUILD)/postproc/postproc report $(RUN)/run.h5 -o $(RUN) -q
