@@ -301,7 +301,7 @@ void run_resistance(const RunFile& r, const Options& o, std::vector<std::string>
   emit(w, csv);
   const auto png = out(o, "resistance.png");
   write_lines(png, t, {{"PR_g", 0, 1, ""}, {"FR_gs", 0, 2, ""}, {"FR_s", 0, 3, ""}, {"total", 0, 4, ""}},
-              "resistance components", "linespoints");
+              "resistance components (seed 001)", "linespoints", "force along the shear [N]");
   emit(w, png);
 }
 

@@ -32,7 +32,7 @@ void write_csv(const std::string& path, const Table& t) {
 }
 
 void write_lines(const std::string& png, const Table& t, const std::vector<Curve>& curves,
-                 const std::string& title, const std::string& style) {
+                 const std::string& title, const std::string& style, const std::string& ylabel) {
   const std::string data = png + ".data.tmp";
   {
     std::ofstream f(data);
@@ -60,7 +60,7 @@ void write_lines(const std::string& png, const Table& t, const std::vector<Curve
   const std::string script = fmt::format(
       "set terminal pngcairo size 1000,640 font 'sans,11' noenhanced\nset output '@OUT@'\nset title '{}'\n"
       "set xlabel '{}'\nset ylabel '{}'\nset grid\nset key outside right\n{}{}\n",
-      title, t.header[curves[0].x], t.header[curves[0].y], x2, plot);
+      title, t.header[curves[0].x], ylabel.empty() ? t.header[curves[0].y] : ylabel, x2, plot);
   render_with_data(script, png, data);
 }
 

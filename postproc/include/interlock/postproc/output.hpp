@@ -20,8 +20,9 @@ struct Curve {
   bool second_x = false;  // on the top axis (its own scale)
 };
 // Line plot of columns of `t` (one curve each), axes labelled with the headers.
+// (`ylabel`: the y axis's label when the curves are of several columns; default the first's header)
 void write_lines(const std::string& png, const Table& t, const std::vector<Curve>& curves,
-                 const std::string& title, const std::string& style = "linespoints");
+                 const std::string& title, const std::string& style = "linespoints", const std::string& ylabel = "");
 
 // Renders a gnuplot script that reads the data file `data`, which is removed afterwards either way.
 void render_with_data(const std::string& script, const std::string& png, const std::string& data);
