@@ -194,7 +194,7 @@ $(OUT)/direct-shear/inputs.stamp: | build
 $(OUT)/direct-shear/soil-%kPa/report.csv: $(OUT)/direct-shear/inputs.stamp
 	@$(MAKE) --no-print-directory shear-run RUN=$(OUT)/direct-shear/soil-$*kPa SIGMA=$* EXTRA="--set protocol.grid=none"
 $(OUT)/direct-shear/grid-%kPa/report.csv: $(OUT)/direct-shear/inputs.stamp
-	@$(MAKE) --no-print-directory shear-run RUN=$(OUT)/direct-shear/grid-$*kPa SIGMA=$*
+	@$(MAKE) --no-print-directory shear-run RUN=$(OUT)/direct-shear/grid-$*kPa SIGMA=$* GRIDRUN=1
 
 # One direct-shear run (used by the two rules above).
 shear-run:
@@ -208,7 +208,7 @@ shear-run:
 	mv $(RUN)/curve.csv $(RUN)/vertical.csv && mv $(RUN)/curve.png $(RUN)/vertical.png
 	$(BUILD)/postproc/postproc shear-band $(RUN)/run.h5 --stage shear $(SHEAR_BAND_$(SIZE)) -o $(RUN) -q
 	$(BUILD)/postproc/postproc roses $(RUN)/run.h5 --stage shear --contacts aggregate -o $(RUN) -q
-	$(if $(EXTRA),,$(BUILD)/postproc/postproc resistance $(RUN)/run.h5 --stage shear --total-series shear.force \
+	$(if $(GRIDRUN),$(BUILD)/postproc/postproc resistance $(RUN)/run.h5 --stage shear --total-series shear.force \
 	  --clamp-series grid.clamp_force -o $(RUN) -q)
 	$(BUILD)/postproc/postproc report $(RUN)/run.h5 -o $(RUN) -q
 

@@ -11,7 +11,7 @@ get() { awk -F, -v k="$2" '$1 == k { print $2 }' "$1"; }
 # The shear band's thickness in mm and in D50 (postproc shear-band's summary line).
 band() { sed -n 's/.*thickness \([0-9.e+-]*\) mm = \([0-9.e+-]*\) D50.*/\1,\2/p' "$1/shear_band.csv"; }
 # PR_g at its largest over the shear's frames, and its share of the total where the total is largest.
-prg() { awk -F, '/^[0-9-]/ { if ($2 > m) m = $2; if ($5 > t) { t = $5; sh = $6 } } END { printf "%.6g,%.4f", m, sh }' "$1/resistance.csv"; }
+prg() { awk -F, '/^[0-9-]/ { if (n++ == 0 || $2 > m) m = $2; if (n == 1 || $5 > t) { t = $5; sh = $6 } } END { printf "%.6g,%.4f", m, sh }' "$1/resistance.csv"; }
 {
   echo "normal_stress [kPa],peak_soil [Pa],peak_grid [Pa],a [-],s_peak_soil [mm],s_peak_grid [mm],peak_delay [mm],dry_density_soil [kg/m3],dry_density_grid [kg/m3],plate_stress_grid [Pa],band_soil [mm],band_soil [D50],band_grid [mm],band_grid [D50],PR_g_max [N],PR_g_share_at_max_total [-]"
   for s in "$@"; do

@@ -270,10 +270,8 @@ void run_resistance(const RunFile& r, const Options& o, std::vector<std::string>
   t.header = {"time [s]", "PR_g [N]", "FR_gs [N]", "FR_s [N]", "total [N]", "PR_g_share [-]",
               "FR_gs_share [-]", "FR_s_share [-]"};
   t.comments = {fmt::format("shear along +x; forces on the grid; alpha_c = {:g} deg; transverse ribs = CMD", o.alpha_c_deg)};
-  // Over the stage's frames with --stage, else over every frame that holds the grid.
+  // Over the stage's frames with --stage, else over all; frames without the grid are left out.
   const Span sp = o.stage.empty() ? Span{0, r.frames() - 1} : pick_span(r, o);
-  if (!o.stage.empty())
-    grid_reference(r, g, sp.ref);
   std::vector<char> rib;
   for (size_t k = sp.ref; k <= sp.at && k < r.frames(); ++k) {
     const Frame f = r.frame(k);
