@@ -313,8 +313,12 @@ std::string ParamSet::help() const {
 
 std::string ParamSet::markdown() const {
   std::string out = "| key | unit / range | default | meaning |\n|---|---|---|---|\n";
-  for (const auto& s : specs_)
-    out += fmt::format("| `{}` | {} | `{}` | {} |\n", s.key, range_text(s), s.default_text, s.doc);
+  for (const auto& s : specs_) {
+    std::string range; // a choice's "a|b" would split the table's cell
+    for (const char c : range_text(s))
+      range += c == '|' ? std::string("\\|") : std::string(1, c);
+    out += fmt::format("| `{}` | {} | `{}` | {} |\n", s.key, range, s.default_text, s.doc);
+  }
   return out;
 }
 

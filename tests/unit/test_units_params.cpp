@@ -50,6 +50,7 @@ TEST_CASE("parameters are declared once, validated and recorded", "[params]") {
   CHECK_THROWS_WITH(p.set("nosuch", "1", "cli"), Contains("unknown key") && Contains("nosuch"));
   CHECK_THAT(p.help(), Contains("--size") && Contains("a size") && Contains("[mm]"));
   CHECK_THAT(p.markdown(), Contains("| `count` |"));
+  CHECK_THAT(p.markdown(), Contains("| a\\|b |")); // a choice's bar escaped: one table cell
   CHECK_THAT(p.to_toml(), Contains("\"size\" = 0.005"));
 }
 

@@ -114,3 +114,36 @@ TEST_CASE("direct shear: a grid too long for the box, or a shear beyond the over
   CHECK_THAT(r.err, Contains("overhang"));
   CHECK_FALSE(fs::exists(out));
 }
+
+TEST_CASE("two-layer specimen: the interface walls go before or after the upper compaction", "[protocol]") {
+  // The reduced reinforced box, ended after the upper compaction. With the walls there (seed
+  // 002) no aggregate sphere reaches into the slab between the lid and the upper protective
+  // wall; with the walls removed first the plate presses upper balls through the apertures.
+  const auto grid = preset_grid("seed001-biaxial40", "shear_walls_grid.h5", "2", "2");
+  const auto lib = ball_library();
+  int in_slab[2] = {0, 0};
+  for (int before = 0; before < 2; ++before) {
+    const auto out = (cli_dir() / (before ? "shear_walls_before.h5" : "shear_walls_after.h5")).string();
+    const auto state = (cli_dir() / (before ? "shear_walls_before.state" : "shear_walls_after.state")).string();
+    const Run r = solver(shear_scene(before ? "shear_walls_b.toml" : "shear_walls_a.toml", grid, lib,
+                                     std::string("protective_walls_off = \"") +
+                                         (before ? "before_compaction" : "after_compaction") + "\"\n") +
+                         " -q -o " + out + " --set run.save_state=" + state + " --set run.save_state_after=upper.compact");
+    INFO(r.err);
+    REQUIRE(r.code == 0);
+    CHECK(report_value(out, "upper.compact.target_reached [-]") == 1);
+    const auto f5 = interlock::H5File::open(out);
+    const std::string fr = last_frame(f5);
+    const auto pos = f5.read_f64(fr + "/spheres/position"), rad = f5.read_f64(fr + "/spheres/radius");
+    const auto body = f5.read_i32(fr + "/spheres/body");
+    // The slab: from the lid (where the lower layer's compaction left it) to the upper protective
+    // wall, the grid's half thickness (2.5 mm) and the default 1 mm clearance above the 50 mm
+    // interface; 0.5 mm allowed for the overlaps against the walls.
+    const double lo = report_value(out, "lower.lid_z [m]") + 5e-4, hi = 0.05 + 0.0035 - 5e-4;
+    for (size_t i = 0; i < body.size(); ++i)
+      if (body[i] >= 0 && pos[3 * i + 2] - rad[i] < hi && pos[3 * i + 2] + rad[i] > lo)
+        ++in_slab[before];
+  }
+  CHECK(in_slab[0] == 0);
+  CHECK(in_slab[1] > 0);
+}

@@ -137,7 +137,18 @@ void add_layered_stages(Setup& st, const Layered& l, const SpecimenKeys& k,
     fill_part(s, "upper", lo2, hi2, seed + 7919, l.top_plate);
   };
   st.stages.push_back(s3);
-  st.stages.push_back(compact("upper.compact", l.top_plate, z_up, area(lo2, hi2), "upper.mass [kg]", k, travel(hi2.z - lo2.z)));
+  Stage s4 = compact("upper.compact", l.top_plate, z_up, area(lo2, hi2), "upper.mass [kg]", k, travel(hi2.z - lo2.z));
+  if (k.walls_off_before_compaction) {
+    // The plate then presses the upper particles into the grid's apertures and into the lower
+    // layer's surface; its target (the upper layer's mass at dry_density above z_up) is unchanged,
+    // so the upper layer ends at least that dense.
+    s4.enter = [=, enter = s4.enter](Setup& s) {
+      for (size_t w : l.removed)
+        s.engine.walls[w].active = false;
+      enter(s);
+    };
+  }
+  st.stages.push_back(s4);
 
   Stage s5 = settle("walls.removed", k.settle_time, 0.05, k.ubf);
   s5.enter = [=](Setup& s) {

@@ -56,6 +56,10 @@ void declare_specimen(ParamSet& p) {
   p.real("prep_mu_factor", "1", Dim::None, "", 0, 1, false,
          "aggregate friction during deposition and compaction, as a fraction of its own (PFC practice "
          "to reach a dense state); restored afterwards");
+  p.choice("protective_walls_off", "after_compaction", {"after_compaction", "before_compaction"},
+           "in a two-layer specimen, when the walls around the interface go: after the upper layer's "
+           "compaction (seed 002: both layers end flat at the walls) or before it (the compaction "
+           "presses the upper particles into the grid's apertures and the lower layer's surface)");
 }
 
 SpecimenKeys read_specimen_keys(const Setup& st, const Scene& sc) {
@@ -81,6 +85,7 @@ SpecimenKeys read_specimen_keys(const Setup& st, const Scene& sc) {
   k.compact_cap = p.get_real("compact_cap");
   k.ubf = p.get_real("ubf");
   k.prep_mu_factor = p.get_real("prep_mu_factor");
+  k.walls_off_before_compaction = p.get_text("protective_walls_off") == "before_compaction";
   k.seed = p.get_int("seed");
   return k;
 }

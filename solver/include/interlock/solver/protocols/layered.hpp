@@ -23,7 +23,8 @@ struct Layered {
   V4 grid_offset;
   std::vector<size_t> on_insert_off;     // walls switched off when the grid goes in (a slot cover)
   std::vector<size_t> on_insert_on;      // walls switched on then (the protective walls)
-  std::vector<size_t> removed;           // walls switched off after the upper compaction
+  std::vector<size_t> removed;           // walls switched off after the upper compaction (or before it:
+                                         // SpecimenKeys::walls_off_before_compaction)
 };
 
 // Appends the stages lower.deposit, lower.compact, upper.deposit, upper.compact, walls.removed;

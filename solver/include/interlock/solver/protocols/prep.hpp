@@ -29,6 +29,7 @@ struct SpecimenKeys {
   double porosity0 = 0.55, dry_density = 1600.5, solid_density = 2650;
   double deposit_time = 1, settle_time = 0.5, compact_speed = 0.2, compact_cap = 1e5, ubf = 0.02;
   double prep_mu_factor = 1;
+  bool walls_off_before_compaction = false; // two layers: the interface walls go before the upper compaction
   long seed = 1;
 };
 SpecimenKeys read_specimen_keys(const Setup& st, const Scene& sc);
