@@ -46,7 +46,9 @@ inline std::string preset_grid(const std::string& preset, const std::string& nam
 }
 
 // A library of one template: a ball of 10 mm radius (V_S and the principal moments of the ball).
-inline std::string ball_library() {
+// With `clump_ratio` > 0 its fidelity record says the clump fills that fraction of the body
+// (as a clump of inscribed spheres fills less than its polyhedron).
+inline std::string ball_library(double clump_ratio = 0) {
   interlock::ClumpLibrary lib;
   interlock::ClumpTemplate t;
   t.name = "ball";
@@ -56,9 +58,14 @@ inline std::string ball_library() {
   t.principal_moments = {0.4 * r * r * V, 0.4 * r * r * V, 0.4 * r * r * V};
   t.principal_axes = {interlock::Vec3{1, 0, 0}, interlock::Vec3{0, 1, 0}, interlock::Vec3{0, 0, 1}};
   t.method = "greedy";
+  if (clump_ratio > 0) {
+    t.fidelity.mesh_volume = V;
+    t.fidelity.clump_volume = clump_ratio * V;
+    t.fidelity.ev = 1 - clump_ratio;
+  }
   lib.templates.push_back(t);
   lib.provenance.tool = "test";
-  const auto path = (cli_dir() / "balls.h5").string();
+  const auto path = (cli_dir() / (clump_ratio > 0 ? "balls_ratio.h5" : "balls.h5")).string();
   interlock::write_clumps(path, lib);
   return path;
 }

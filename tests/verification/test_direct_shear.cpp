@@ -56,6 +56,8 @@ TEST_CASE("direct shear, reduced: the aggregate alone and with a grid, every sta
     else
       CHECK(gmean == 0);
     CHECK(report_value(out, "shear.peak_stress [Pa]") > 0);
+    // Balls fill their bodies: the clumps' solid fraction is 1 - porosity.
+    CHECK(report_value(out, "specimen.clump_solid_fraction [-]") == Approx(1 - report_value(out, "specimen.porosity [-]")));
     check_clumps_inside(out, -0.01, 0.13, 0.05, 0.2);
 
     // postproc over the shear stage: a frame every 0.5 mm of shear (the frame opening the stage,
@@ -119,8 +121,9 @@ TEST_CASE("two-layer specimen: the interface walls go before or after the upper 
   // The reduced reinforced box, ended after the upper compaction. With the walls there (seed
   // 002) no aggregate sphere reaches into the slab between the lid and the upper protective
   // wall; with the walls removed first the plate presses upper balls through the apertures.
+  // The library's clumps fill 0.6 of their bodies: their solid fraction is 0.6 of 1 - porosity.
   const auto grid = preset_grid("seed001-biaxial40", "shear_walls_grid.h5", "2", "2");
-  const auto lib = ball_library();
+  const auto lib = ball_library(0.6);
   int in_slab[2] = {0, 0};
   for (int before = 0; before < 2; ++before) {
     const auto out = (cli_dir() / (before ? "shear_walls_before.h5" : "shear_walls_after.h5")).string();
@@ -132,6 +135,9 @@ TEST_CASE("two-layer specimen: the interface walls go before or after the upper 
     INFO(r.err);
     REQUIRE(r.code == 0);
     CHECK(report_value(out, "upper.compact.target_reached [-]") == 1);
+    for (const std::string layer : {"lower.compact", "upper.compact"})
+      CHECK(report_value(out, layer + ".clump_solid_fraction [-]") ==
+            Approx(0.6 * (1 - report_value(out, layer + ".porosity [-]"))));
     const auto f5 = interlock::H5File::open(out);
     const std::string fr = last_frame(f5);
     const auto pos = f5.read_f64(fr + "/spheres/position"), rad = f5.read_f64(fr + "/spheres/radius");

@@ -53,7 +53,7 @@ Stage normal_load(const NormalLoad& n, const SpecimenKeys& k) {
   s.leave = [=](Setup& st) {
     const double m = report_get(st.report, "lower.mass [kg]") + report_get(st.report, "upper.mass [kg]");
     const double z = st.engine.walls[n.plate].point.z;
-    report_state_volume(st, "specimen", z, n.volume(z), m, k.solid_density);
+    report_state_volume(st, "specimen", z, n.volume(z), m, k.solid_density, layers_clump_volume(st.report));
     report_set(st.report, "specimen.plate_stress [Pa]", plate_stress(st, n.plate, n.area));
     report_set(st.report, "pull.plate_z0 [m]", z);
   };
@@ -99,6 +99,8 @@ void add_layered_stages(Setup& st, const Layered& l, const SpecimenKeys& k,
     report_set(s.report, name + ".mass [kg]", r.mass);
     report_set(s.report, name + ".clumps [-]", static_cast<double>(r.clumps));
     report_set(s.report, name + ".initial_porosity [-]", r.porosity);
+    if (std::isfinite(r.clump_volume))
+      report_set(s.report, name + ".clump_volume [m3]", r.clump_volume);
     Wall& w = s.engine.walls[plate];
     w.active = true;
     w.point.z = r.top + 1e-3;
@@ -115,7 +117,7 @@ void add_layered_stages(Setup& st, const Layered& l, const SpecimenKeys& k,
   Stage s1 = settle("lower.deposit", k.deposit_time, 0.05, k.ubf);
   s1.enter = [=](Setup& s) { fill_part(s, "lower", lo1, hi1, seed, l.lid); };
   st.stages.push_back(s1);
-  st.stages.push_back(compact("lower.compact", l.lid, 0, area(lo1, hi1), "lower.mass [kg]", k, travel(hi1.z - lo1.z)));
+  st.stages.push_back(compact("lower.compact", l.lid, 0, area(lo1, hi1), "lower", k, travel(hi1.z - lo1.z)));
 
   Stage s3 = settle("upper.deposit", k.deposit_time, 0.05, k.ubf);
   s3.enter = [=](Setup& s) {
@@ -137,7 +139,7 @@ void add_layered_stages(Setup& st, const Layered& l, const SpecimenKeys& k,
     fill_part(s, "upper", lo2, hi2, seed + 7919, l.top_plate);
   };
   st.stages.push_back(s3);
-  Stage s4 = compact("upper.compact", l.top_plate, z_up, area(lo2, hi2), "upper.mass [kg]", k, travel(hi2.z - lo2.z));
+  Stage s4 = compact("upper.compact", l.top_plate, z_up, area(lo2, hi2), "upper", k, travel(hi2.z - lo2.z));
   if (k.walls_off_before_compaction) {
     // The plate then presses the upper particles into the grid's apertures and into the lower
     // layer's surface; its target (the upper layer's mass at dry_density above z_up) is unchanged,

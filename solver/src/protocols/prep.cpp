@@ -90,6 +90,15 @@ SpecimenKeys read_specimen_keys(const Setup& st, const Scene& sc) {
   return k;
 }
 
+namespace {
+// V_C / V_S of a template (scale-free): from its fidelity record; a single sphere is its own body.
+double clump_volume_ratio(const ClumpTemplate& t) {
+  if (t.fidelity.mesh_volume > 0 && t.fidelity.clump_volume > 0)
+    return t.fidelity.clump_volume / t.fidelity.mesh_volume;
+  return t.spheres.size() == 1 ? 1.0 : NAN;
+}
+} // namespace
+
 FillResult fill(Setup& st, const ClumpLibrary& lib, const SpecimenKeys& k, const V4& lo, const V4& hi,
                 std::uint64_t seed, double radius) {
   if (lib.templates.empty())
@@ -127,6 +136,7 @@ FillResult fill(Setup& st, const ClumpLibrary& lib, const SpecimenKeys& k, const
       pl.raise_top(0.05 * (hi.z - lo.z));
     add_clump(st.engine.p, st.engine.clumps, t, k.solid_density, {c.x, c.y, c.z, 0}, q, mat);
     r.solid_volume += t.volume;
+    r.clump_volume += t.volume * clump_volume_ratio(t0);
     r.top = std::max(r.top, c.z + b);
   }
   st.scale_inertia(n0, c0);
@@ -172,16 +182,18 @@ double specimen_top(const Engine& e) {
 }
 
 void report_state(Setup& st, const std::string& prefix, double floor_z, double top_z, double area,
-                  double mass, double solid_density) {
-  report_state_volume(st, prefix, top_z - floor_z, area * (top_z - floor_z), mass, solid_density);
+                  double mass, double solid_density, double clump_volume) {
+  report_state_volume(st, prefix, top_z - floor_z, area * (top_z - floor_z), mass, solid_density, clump_volume);
 }
 
 void report_state_volume(Setup& st, const std::string& prefix, double h, double volume, double mass,
-                         double solid_density) {
+                         double solid_density, double clump_volume) {
   const double rho = mass / volume;
   report_set(st.report, prefix + ".height [m]", h);
   report_set(st.report, prefix + ".dry_density [kg/m3]", rho);
   report_set(st.report, prefix + ".porosity [-]", 1 - rho / solid_density);
+  if (std::isfinite(clump_volume))
+    report_set(st.report, prefix + ".clump_solid_fraction [-]", clump_volume / volume);
   report_set(st.report, prefix + ".coordination [-]", coordination_number(st.engine));
   report_set(st.report, prefix + ".unbalanced_force_ratio [-]", st.engine.unbalanced_force_ratio());
 }
@@ -199,8 +211,13 @@ Stage settle(const std::string& name, double max_t, double min_t, double ubf) {
   return s;
 }
 
-Stage compact(const std::string& name, size_t wall, double floor_z, double area, const std::string& mass_key,
+double layers_clump_volume(const Report& r) {
+  return report_get(r, "lower.clump_volume [m3]") + report_get(r, "upper.clump_volume [m3]");
+}
+
+Stage compact(const std::string& name, size_t wall, double floor_z, double area, const std::string& layer,
               const SpecimenKeys& k, double travel) {
+  const std::string mass_key = layer + ".mass [kg]";
   Stage s;
   s.name = name;
   s.max_duration = k.deposit_time + k.settle_time;
@@ -233,7 +250,8 @@ Stage compact(const std::string& name, size_t wall, double floor_z, double area,
     Wall& w = st.engine.walls[wall];
     w.velocity = {};
     const double top = stress(st) > 0 ? w.point.z : specimen_top(st.engine);
-    report_state(st, name, floor_z, top, area, report_get(st.report, mass_key), k.solid_density);
+    report_state(st, name, floor_z, top, area, report_get(st.report, mass_key), k.solid_density,
+                 report_get(st.report, layer + ".clump_volume [m3]"));
     report_set(st.report, name + ".plate_stress [Pa]", stress(st));
     report_set(st.report, name + ".target_reached [-]", top <= target_z(st) + 1e-3 ? 1 : 0);
   };

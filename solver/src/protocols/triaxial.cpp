@@ -161,7 +161,7 @@ void build_triaxial(Setup& st, const Scene& sc) {
   conf.leave = [=](Setup& s) {
     const double z = s.engine.walls[top].point.z;
     const double m = report_get(s.report, "lower.mass [kg]") + report_get(s.report, "upper.mass [kg]");
-    prep::report_state(s, "specimen", 0, z, A, m, k.solid_density);
+    prep::report_state(s, "specimen", 0, z, A, m, k.solid_density, prep::layers_clump_volume(s.report));
     report_set(s.report, "specimen.platen_stress [Pa]", prep::plate_stress(s, top, A));
     report_set(s.report, "specimen.radial_stress [Pa]", radial(s));
     report_set(s.report, "cycles.platen_z0 [m]", z);

@@ -6,6 +6,7 @@
 #include "interlock/core/clumps.hpp"
 #include "interlock/solver/setup.hpp"
 
+#include <cmath>
 #include <random>
 
 namespace interlock::solver::prep {
@@ -37,6 +38,10 @@ SpecimenKeys read_specimen_keys(const Setup& st, const Scene& sc);
 struct FillResult {
   long clumps = 0;
   double solid_volume = 0, mass = 0, porosity = 0, top = 0; // m3, kg (undensity-scaled), -, m
+  // V_C: the clumps' own volume (each template's union of spheres, from its fidelity record); a
+  // clump of inscribed spheres is smaller than the polyhedron whose mass it carries. NaN when a
+  // template has no record.
+  double clump_volume = 0;
 };
 // Fills the box [lo, hi] (clear of anything outside it) at `porosity`; when the bounding spheres
 // do not fit, the box grows upwards and the looser initial state is reported. With `radius` > 0
@@ -51,19 +56,23 @@ double specimen_top(const Engine& e);        // top of the highest aggregate sph
 // Settling under gravity until the unbalanced force ratio is below `ubf` (after `min_t`).
 Stage settle(const std::string& name, double max_t, double min_t, double ubf);
 // The wall `wall` (normal -z) moves down at `speed` until the aggregate between `floor_z` and it
-// (mass in the report under `mass_key`) reaches `dry_density` over `area`, or its stress reaches
+// (the fill `layer`: its mass in the report under "LAYER.mass [kg]") reaches `dry_density` over `area`, or its stress reaches
 // `cap`; then holds until equilibrium. Reports density, porosity, coordination and height.
 // Its time (deposit_time + settle_time) is extended while the plate is still moving down above
 // its level, by up to the time it takes to travel `travel` (a tall layer, poured loose, has far
 // to go).
-Stage compact(const std::string& name, size_t wall, double floor_z, double area, const std::string& mass_key,
+Stage compact(const std::string& name, size_t wall, double floor_z, double area, const std::string& layer,
               const SpecimenKeys& k, double travel);
-// Density, porosity, coordination number and height of the specimen under `top_z`.
+// Density, porosity, coordination number and height of the specimen under `top_z`; with the
+// clumps' own volume (finite), also their solid fraction: how dense the packing is in the
+// model's geometry, as opposed to the polyhedra's dry density.
 void report_state(Setup& st, const std::string& prefix, double floor_z, double top_z, double area,
-                  double mass, double solid_density);
+                  double mass, double solid_density, double clump_volume = NAN);
 // The same for a specimen of `height` filling `volume` (boxes of unequal plan).
 void report_state_volume(Setup& st, const std::string& prefix, double height, double volume, double mass,
-                         double solid_density);
+                         double solid_density, double clump_volume = NAN);
+// The clumps' volume of the layers "lower" and "upper" in the report (NaN if either is unknown).
+double layers_clump_volume(const Report& r);
 // Sets the friction of a material with itself (preparation with reduced friction, PFC practice).
 void set_friction(Setup& st, int material, double mu);
 
