@@ -125,6 +125,7 @@ TEST_CASE("two-layer specimen: the interface walls go before or after the upper 
   const auto grid = preset_grid("seed001-biaxial40", "shear_walls_grid.h5", "2", "2");
   const auto lib = ball_library(0.6);
   int in_slab[2] = {0, 0};
+  double plate_z[2] = {0, 0}, upper_mass[2] = {0, 0};
   for (int before = 0; before < 2; ++before) {
     const auto out = (cli_dir() / (before ? "shear_walls_before.h5" : "shear_walls_after.h5")).string();
     const auto state = (cli_dir() / (before ? "shear_walls_before.state" : "shear_walls_after.state")).string();
@@ -138,6 +139,8 @@ TEST_CASE("two-layer specimen: the interface walls go before or after the upper 
     for (const std::string layer : {"lower.compact", "upper.compact"})
       CHECK(report_value(out, layer + ".clump_solid_fraction [-]") ==
             Approx(0.6 * (1 - report_value(out, layer + ".porosity [-]"))));
+    plate_z[before] = column(out, "wall.top.z [m]").back();
+    upper_mass[before] = report_value(out, "upper.mass [kg]");
     const auto f5 = interlock::H5File::open(out);
     const std::string fr = last_frame(f5);
     const auto pos = f5.read_f64(fr + "/spheres/position"), rad = f5.read_f64(fr + "/spheres/radius");
@@ -152,4 +155,9 @@ TEST_CASE("two-layer specimen: the interface walls go before or after the upper 
   }
   CHECK(in_slab[0] == 0);
   CHECK(in_slab[1] > 0);
+  // The same upper layer; compacted with the walls gone it also fills the slab between the layers
+  // (2 x 3.5 mm over the lower box's 120 mm against the upper's 100 mm), so the plate ends
+  // 3.5 mm x (1 + 120 / 100) = 7.7 mm lower: the whole specimen at dry_density.
+  CHECK(upper_mass[1] == upper_mass[0]);
+  CHECK(plate_z[0] - plate_z[1] == Approx(0.0077).margin(3e-4));
 }

@@ -139,11 +139,13 @@ void add_layered_stages(Setup& st, const Layered& l, const SpecimenKeys& k,
     fill_part(s, "upper", lo2, hi2, seed + 7919, l.top_plate);
   };
   st.stages.push_back(s3);
-  Stage s4 = compact("upper.compact", l.top_plate, z_up, area(lo2, hi2), "upper", k, travel(hi2.z - lo2.z));
+  // With the walls gone before it, the plate presses the upper particles into the grid's
+  // apertures and the lower layer's surface, and compacts the whole specimen to dry_density: the
+  // slab between the layers (2 gap high, over the lower plan) is filled from above, so the upper
+  // layer's mass counts from z = level - gap * (lower plan / upper plan) (z_low with equal plans).
+  const double floor_up = k.walls_off_before_compaction ? l.level - l.gap * area(lo1, hi1) / area(lo2, hi2) : z_up;
+  Stage s4 = compact("upper.compact", l.top_plate, floor_up, area(lo2, hi2), "upper", k, travel(hi2.z - lo2.z));
   if (k.walls_off_before_compaction) {
-    // The plate then presses the upper particles into the grid's apertures and into the lower
-    // layer's surface; its target (the upper layer's mass at dry_density above z_up) is unchanged,
-    // so the upper layer ends at least that dense.
     s4.enter = [=, enter = s4.enter](Setup& s) {
       for (size_t w : l.removed)
         s.engine.walls[w].active = false;
