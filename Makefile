@@ -16,7 +16,7 @@ SUDO := $(shell [ "$$(id -u)" = 0 ] || echo sudo)
 STAMP := $(BUILD)/.deps-ok
 
 .PHONY: deps configure build test demo bench clean rib-tension pullout direct-shear shear-run \
-  aperture-extension triaxial triaxial-run pullout-ballast pullout-ballast-seeds diagnose-demo diagnose-shear-proof
+  aperture-extension triaxial triaxial-run pullout-ballast pullout-ballast-seeds direct-shear-seeds diagnose-demo diagnose-shear-proof
 
 # Laboratory tests (docs/protocols.md). SIZE=small (default, minutes) or paper (seed dimensions).
 SIZE      ?= small
@@ -69,6 +69,7 @@ TRI_APERTURES_paper = 8x6
 # Pullout in ballast: the triangular and the square grid of seed 003 in the same box.
 BALLAST_GRIDS ?= seed003-triangular75 seed003-square65
 BALLAST_SEEDS ?= 1 2 3
+SHEAR_SEEDS   ?= 1 2 3
 BALLAST_THREADS ?= auto
 BALLAST_SIZE_small = examples/07-pullout-ballast/scene.toml
 BALLAST_SIZE_paper = examples/07-pullout-ballast/scene.toml --set protocol.length=600mm --set protocol.width=400mm \
@@ -196,7 +197,15 @@ $(OUT)/direct-shear/soil-%kPa/report.csv: $(OUT)/direct-shear/inputs.stamp
 $(OUT)/direct-shear/grid-%kPa/report.csv: $(OUT)/direct-shear/inputs.stamp
 	@$(MAKE) --no-print-directory shear-run RUN=$(OUT)/direct-shear/grid-$*kPa SIGMA=$* GRIDRUN=1
 
-# One direct-shear run (used by the two rules above).
+# The same over several packings (SHEAR_SEEDS), each in OUT/direct-shear-seeds/seedS/, then the
+# peaks and a per packing and from the mean curves (the first of STRESSES).
+direct-shear-seeds: $(foreach s,$(SHEAR_SEEDS),$(OUT)/direct-shear-seeds/seed$(s)/direct-shear/summary.csv)
+	@examples/04-direct-shear/seeds.sh $(OUT)/direct-shear-seeds "$(SHEAR_SEEDS)" $(firstword $(SHEAR_STRESSES))
+
+$(OUT)/direct-shear-seeds/seed%/direct-shear/summary.csv: | build
+	@$(MAKE) --no-print-directory direct-shear SEED=$* OUT=$(OUT)/direct-shear-seeds/seed$*
+
+# One direct-shear run (used by the soil and grid rules above).
 shear-run:
 	@mkdir -p $(RUN)
 	$(BUILD)/solver/solver $(SHEAR_SIZE_$(SIZE)) -o $(RUN)/run.h5 -q --threads $(SHEAR_THREADS) \

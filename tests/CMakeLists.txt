@@ -8,3 +8,5 @@ add_subdirectory(diagnose)
 # The pipelines' shell summaries on synthetic curves with known answers.
 add_test(NAME "pullout-ballast-seeds: per-packing figures and means of known curves, a missing packing refused"
   COMMAND sh ${CMAKE_SOURCE_DIR}/tests/scripts/ballast_seeds.sh ${CMAKE_SOURCE_DIR})
+add_test(NAME "direct-shear-seeds: per-packing peaks and a, the mean curves' peaks, a missing run refused"
+  COMMAND sh ${CMAKE_SOURCE_DIR}/tests/scripts/shear_seeds.sh ${CMAKE_SOURCE_DIR})

@@ -33,7 +33,7 @@ peak() {
   done
 } > "$out/seeds.csv.tmp"
 awk -F, 'NR > 1 { for (k = 2; k <= 7; k++) t[k] += $k; n++ }
-         END { printf "mean of %d", n; for (k = 2; k <= 7; k++) printf ",%.*f", (k == 6 ? 4 : (k == 2 || k == 4 ? 0 : 2)), t[k] / n; printf "\n" }' \
+         END { printf "mean of %d,%.0f,%.2f,%.0f,%.2f,%.4f,%.2f\n", n, t[2] / n, t[3] / n, t[4] / n, t[5] / n, t[6] / n, t[7] / n }' \
   "$out/seeds.csv.tmp" >> "$out/seeds.csv.tmp"
 plot=""
 colour=1
@@ -47,7 +47,8 @@ for k in soil grid; do
     plot="$plot${plot:+, }'$d/binned.dat' using 1:2 with lines lw 1 lc $colour notitle"
   done
   # shellcheck disable=SC2086
-  awk '{ t[$1] += $2; n[$1]++ } END { for (x in t) print x, t[x] / n[x] * 1000, n[x] }' $files | sort -g > "$out/$k.mean.dat"
+  awk -v m="$(echo $seeds | wc -w)" '{ t[$1] += $2; n[$1]++ } END { for (x in t) if (n[x] == m) print x, t[x] / n[x] * 1000 }' $files |
+    sort -g > "$out/$k.mean.dat"
   plot="$plot, '$out/$k.mean.dat' using 1:(\$2/1000) with lines lw 4 lc $colour title '$k (mean of packings $seeds)'"
   colour=$((colour + 1))
 done
