@@ -56,8 +56,9 @@ double specimen_top(const Engine& e);        // top of the highest aggregate sph
 // Settling under gravity until the unbalanced force ratio is below `ubf` (after `min_t`).
 Stage settle(const std::string& name, double max_t, double min_t, double ubf);
 // The wall `wall` (normal -z) moves down at `speed` until the aggregate between `floor_z` and it
-// (the fill `layer`: its mass in the report under "LAYER.mass [kg]") reaches `dry_density` over `area`, or its stress reaches
-// `cap`; then holds until equilibrium. Reports density, porosity, coordination and height.
+// (the fill `layer`: its mass in the report under "LAYER.mass [kg]") reaches `dry_density` over
+// `area`, or its stress reaches `cap`; then holds until equilibrium. Reports density, porosity,
+// coordination and height (and the clumps' solid fraction from "LAYER.clump_volume [m3]").
 // Its time (deposit_time + settle_time) is extended while the plate is still moving down above
 // its level, by up to the time it takes to travel `travel` (a tall layer, poured loose, has far
 // to go).
