@@ -37,6 +37,7 @@ PULL_APERTURES_paper = 4x4
 SHEAR_GRID     = $(if $(filter command line,$(origin GRID)),$(GRID),seed001-biaxial40)
 SHEAR_STRESSES = $(if $(filter command line,$(origin STRESSES)),$(STRESSES),50)
 SHEAR_THREADS ?= auto
+SHEAR_SEEDS   ?= 1 2 3
 SHEAR_SIZE_small = examples/04-direct-shear/scene.toml
 # (paper: a 200 mm layer is poured from ~320 mm, so it falls and compacts for longer than the
 # small one; checkpoints every 0.25 s of simulated time: a stopped run resumes)
@@ -69,7 +70,6 @@ TRI_APERTURES_paper = 8x6
 # Pullout in ballast: the triangular and the square grid of seed 003 in the same box.
 BALLAST_GRIDS ?= seed003-triangular75 seed003-square65
 BALLAST_SEEDS ?= 1 2 3
-SHEAR_SEEDS   ?= 1 2 3
 BALLAST_THREADS ?= auto
 BALLAST_SIZE_small = examples/07-pullout-ballast/scene.toml
 BALLAST_SIZE_paper = examples/07-pullout-ballast/scene.toml --set protocol.length=600mm --set protocol.width=400mm \

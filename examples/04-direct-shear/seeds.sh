@@ -7,6 +7,7 @@
 # packing's stress binned to 0.25 mm, averaged, then over 1 mm); seeds.png: both mean curves
 # (thick) and the packings' own (thin).
 set -e
+. "$(dirname "$0")/../curves.sh"
 out=$1; seeds=$2; sigma=$3
 run() { echo "$out/seed$1/direct-shear/$2-${sigma}kPa"; }
 for s in $seeds; do
@@ -17,12 +18,12 @@ for s in $seeds; do
   done
 done
 fig() { awk -F, -v k="$2" '$1 == k { print $2 }' "$1/report.csv"; }
-# The mean curve's peak over a 1 mm centred window of 0.25 mm bins: "stress[Pa] s[m]".
+# The mean curve's peak over a 1 mm centred window of 0.25 mm bins: "stress[kPa] s[mm]".
 peak() {
   awk '{ x[NR] = $1; y[NR] = $2 } END { best = -1e300
          for (i = 3; i <= NR - 2; i++) { m = (y[i-2]/2 + y[i-1] + y[i] + y[i+1] + y[i+2]/2) / 4
            if (m > best) { best = m; at = x[i] } }
-         printf "%.6g %.6g\n", best, at / 1000 }' "$1"
+         printf "%.6g %.6g\n", best, at }' "$1"
 }
 {
   echo "packing,tau_soil [Pa],s_soil [mm],tau_grid [Pa],s_grid [mm],a [-],peak_delay [mm]"
@@ -41,19 +42,17 @@ for k in soil grid; do
   files=""
   for s in $seeds; do
     d=$(run "$s" $k)
-    awk -F, 'NR > 1 { b = int($1 * 4000); t[b] += $2; n[b]++ } END { for (b in t) print (b + 0.5) / 4, t[b] / n[b] / 1000 }' \
-      "$d/stress.csv" | sort -g > "$d/binned.dat"
+    bin_curve "$d/stress.csv" > "$d/binned.dat"
     files="$files $d/binned.dat"
     plot="$plot${plot:+, }'$d/binned.dat' using 1:2 with lines lw 1 lc $colour notitle"
   done
   # shellcheck disable=SC2086
-  awk -v m="$(echo $seeds | wc -w)" '{ t[$1] += $2; n[$1]++ } END { for (x in t) if (n[x] == m) print x, t[x] / n[x] * 1000 }' $files |
-    sort -g > "$out/$k.mean.dat"
-  plot="$plot, '$out/$k.mean.dat' using 1:(\$2/1000) with lines lw 4 lc $colour title '$k (mean of packings $seeds)'"
+  mean_curves $files > "$out/$k.mean.dat"
+  plot="$plot, '$out/$k.mean.dat' using 1:2 with lines lw 4 lc $colour title '$k (mean of packings $seeds)'"
   colour=$((colour + 1))
 done
 set -- $(peak "$out/soil.mean.dat") $(peak "$out/grid.mean.dat")
-echo "$1 $2 $3 $4" | awk '{ printf "mean curves,%.0f,%.2f,%.0f,%.2f,%.4f,%.2f\n", $1, $2 * 1e3, $3, $4 * 1e3, $3 / $1, ($4 - $2) * 1e3 }' \
+echo "$1 $2 $3 $4" | awk '{ printf "mean curves,%.0f,%.2f,%.0f,%.2f,%.4f,%.2f\n", $1 * 1e3, $2, $3 * 1e3, $4, $3 / $1, $4 - $2 }' \
   >> "$out/seeds.csv.tmp"
 mv "$out/seeds.csv.tmp" "$out/seeds.csv"
 gnuplot <<GP

@@ -6,6 +6,7 @@
 # over the pull and the peak, then per grid the mean over the packings; seeds.png: each
 # grid's mean curve over the packings (thick) and the packings' own (thin).
 set -e
+. "$(dirname "$0")/../curves.sh"
 out=$1; seeds=$2; shift 2
 csv=$out/seeds.csv
 # Force per metre at 1.5, 5, 10, 15 mm (the first sample at or beyond) and the last; mean, peak.
@@ -41,13 +42,12 @@ plot=""
 colour=1
 for g in "$@"; do
   for s in $seeds; do
-    awk -F, 'NR > 1 { b = int($1 * 4000); t[b] += $2; n[b]++ } END { for (b in t) print (b + 0.5) / 4, t[b] / n[b] / 1000 }' \
-      "$out/seed$s/pullout-ballast/$g/curve.csv" | sort -g > "$out/seed$s/pullout-ballast/$g/binned.dat"
+    bin_curve "$out/seed$s/pullout-ballast/$g/curve.csv" > "$out/seed$s/pullout-ballast/$g/binned.dat"
   done
   files=""
   for s in $seeds; do files="$files $out/seed$s/pullout-ballast/$g/binned.dat"; done
   # shellcheck disable=SC2086
-  awk '{ t[$1] += $2; n[$1]++ } END { for (x in t) print x, t[x] / n[x], n[x] }' $files | sort -g > "$out/$g.mean.dat"
+  mean_curves $files > "$out/$g.mean.dat"
   for s in $seeds; do
     plot="$plot${plot:+, }'$out/seed$s/pullout-ballast/$g/binned.dat' using 1:2 with lines lw 1 lc $colour notitle"
   done
