@@ -111,7 +111,11 @@ void start_from_state(Setup& st, const Scene& sc, RunProgress& rp) {
   rp.stage_entered = false;
   rp.step = 0;
   rp.frames = 0;
-  rp.next_frame = rp.next_series = rp.next_checkpoint = st.engine.time;
+  // The series and frames keep the saved run's schedule, so a continued run's rows fall where
+  // the uninterrupted run's do (a shorter series_interval than the saved run's starts sooner).
+  rp.next_series = std::min(saved.next_series, st.engine.time + st.series_dt);
+  rp.next_frame = saved.next_frame;
+  rp.next_checkpoint = st.engine.time;
 }
 
 } // namespace interlock::solver

@@ -44,6 +44,14 @@ TEST_CASE("prepared state: sheared from the saved specimen, the run ends bit for
         report_value(path("state_whole.h5"), "shear.peak_force [N]"));
   // The continued run's series start at its first stage, and it keeps the preparation's figures.
   CHECK(column(path("state_cont.h5"), "stage [-]").front() == 5);
+  // Its rows are the uninterrupted run's from there on, sampled at the same times (the saved
+  // run's schedule, not one restarted at the state's time).
+  for (const char* name : {"time [s]", "shear.stress [Pa]", "wall.top.normal_stress [Pa]"}) {
+    const auto whole = column(path("state_whole.h5"), name), cont = column(path("state_cont.h5"), name);
+    INFO(name);
+    REQUIRE(cont.size() < whole.size());
+    CHECK(std::vector<double>(whole.end() - static_cast<long>(cont.size()), whole.end()) == cont);
+  }
   CHECK(report_value(path("state_cont.h5"), "upper.compact.target_reached [-]") == 1);
 
   { // contact laws, contact effects and the loading keys may differ, and act
