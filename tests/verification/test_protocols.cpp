@@ -217,6 +217,9 @@ TEST_CASE("pullout, reduced: every stage runs, the servo holds, mass is kept, th
   // The servo brings the plate to the normal stress: within 10 % when the pull starts (this
   // reduced run's loading stage ends by its time, before the 3 % criterion is met).
   CHECK(report_value(out, "specimen.plate_stress [Pa]") == Approx(25e3).epsilon(0.1));
+  // ... and says whether the stage met its 3 % (stress_tolerance) or ended off the target.
+  const double off = std::abs(report_value(out, "specimen.plate_stress [Pa]") - 25e3) / 25e3;
+  CHECK(report_value(out, "normal.load.target_reached [-]") == (off < 0.03 ? 1 : 0));
   const auto ps = column(out, "plate.stress [Pa]");
   CHECK(ps.back() == Approx(25e3).epsilon(0.25));
   // Forces finite; the grid pulls back on the clamp (positive) at the end of the pull.

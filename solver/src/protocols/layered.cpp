@@ -54,7 +54,11 @@ Stage normal_load(const NormalLoad& n, const SpecimenKeys& k) {
     const double m = report_get(st.report, "lower.mass [kg]") + report_get(st.report, "upper.mass [kg]");
     const double z = st.engine.walls[n.plate].point.z;
     report_state_volume(st, "specimen", z, n.volume(z), m, k.solid_density, layers_clump_volume(st.report));
-    report_set(st.report, "specimen.plate_stress [Pa]", plate_stress(st, n.plate, n.area));
+    const double stress = plate_stress(st, n.plate, n.area);
+    report_set(st.report, "specimen.plate_stress [Pa]", stress);
+    // 0 when the stage ended by its time limit with the plate off the target (the test then
+    // starts under another stress than asked for).
+    report_set(st.report, "normal.load.target_reached [-]", std::abs(stress - n.stress) < n.tolerance * n.stress ? 1 : 0);
     report_set(st.report, "pull.plate_z0 [m]", z);
   };
   return s;
