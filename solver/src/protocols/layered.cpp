@@ -46,9 +46,9 @@ Stage normal_load(const NormalLoad& n, const SpecimenKeys& k) {
     w.servo_gain = n.gain;
     w.servo_max_speed = n.max_speed;
   };
+  auto on_target = [n](double stress) { return std::abs(stress - n.stress) < n.tolerance * n.stress; };
   s.done = [=](const Setup& st) {
-    return std::abs(plate_stress(st, n.plate, n.area) - n.stress) < n.tolerance * n.stress &&
-           st.engine.unbalanced_force_ratio() < k.ubf;
+    return on_target(plate_stress(st, n.plate, n.area)) && st.engine.unbalanced_force_ratio() < k.ubf;
   };
   s.leave = [=](Setup& st) {
     const double m = report_get(st.report, "lower.mass [kg]") + report_get(st.report, "upper.mass [kg]");
@@ -58,7 +58,7 @@ Stage normal_load(const NormalLoad& n, const SpecimenKeys& k) {
     report_set(st.report, "specimen.plate_stress [Pa]", stress);
     // 0 when the stage ended by its time limit with the plate off the target (the test then
     // starts under another stress than asked for).
-    report_set(st.report, "normal.load.target_reached [-]", std::abs(stress - n.stress) < n.tolerance * n.stress ? 1 : 0);
+    report_set(st.report, "normal.load.target_reached [-]", on_target(stress) ? 1 : 0);
     report_set(st.report, "pull.plate_z0 [m]", z);
   };
   return s;
