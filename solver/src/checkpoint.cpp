@@ -13,10 +13,14 @@ namespace interlock::solver {
 namespace {
 
 constexpr std::uint64_t kMagic = 0x4b43504b4c544e49ull; // "INTLKPCK"
-constexpr std::uint32_t kVersion = 3; // 2: contact table, wall activity, stages, report; 3: identity text
+// 2: contact table, wall activity, stages, report; 3: identity text; 4: wall mass and load (a 3
+// reads with no dead-weight walls, so states prepared before them still continue).
+constexpr std::uint32_t kVersion = 4;
+constexpr std::uint32_t kOldestVersion = 3;
 
 struct Out {
   std::ofstream& f;
+  std::uint32_t version = kVersion;
   template <class T> void pod(const T& v) {
     static_assert(std::is_trivially_copyable_v<T>);
     f.write(reinterpret_cast<const char*>(&v), sizeof v);
@@ -35,6 +39,7 @@ struct Out {
 struct In {
   std::ifstream& f;
   const std::string& path;
+  std::uint32_t version = kVersion; // the file's, from its header
   template <class T> void pod(T& v) {
     f.read(reinterpret_cast<char*>(&v), sizeof v);
     if (!f)
@@ -96,6 +101,8 @@ template <class IO, class W> void wall(IO& io, W& w) {
   io.pod(w.velocity), io.pod(w.material), io.pod(w.servo), io.pod(w.servo_target);
   io.pod(w.servo_area), io.pod(w.servo_gain), io.pod(w.servo_max_speed), io.pod(w.force);
   io.pod(w.active), io.pod(w.point0);
+  if (io.version >= 4)
+    io.pod(w.mass), io.pod(w.load);
   io.vec(w.cand), io.vec(w.fs), io.vec(w.mr), io.vec(w.cand_id);
 }
 
@@ -172,8 +179,9 @@ std::uint64_t header(In& i, const std::string& path, std::string& identity) {
   if (magic != kMagic)
     fail(path, "not an interlock checkpoint");
   i.pod(ver);
-  if (ver != kVersion)
+  if (ver < kOldestVersion || ver > kVersion)
     fail(path, "checkpoint version", std::to_string(ver), "not readable by this build");
+  i.version = ver;
   i.pod(h);
   i.str(identity);
   return h;

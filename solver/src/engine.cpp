@@ -1,11 +1,13 @@
 #include "interlock/solver/engine.hpp"
 
+#include "interlock/core/error.hpp"
 #include "interlock/solver/integrate.hpp"
 
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
+#include <fmt/format.h>
 #include <omp.h>
 
 namespace interlock::solver {
@@ -104,6 +106,20 @@ double Engine::critical_dt(double safety) const {
   return safety * dt_min;
 }
 
+void Engine::move_dead_weight(Wall& w) const {
+  // Along the normal: its load towards the spheres, their push back (w.force is on the wall);
+  // no damping of its own (local damping would carry part of the load while it rattles: the
+  // spheres' mean push would fall short of the load), the spheres' damping settles it.
+  const double fd = w.load + dot(w.force, w.normal);
+  double vn = dot(w.velocity, w.normal);
+  if (w.kn_sum * dt * dt > w.mass)
+    fail("wall " + w.name, "mass", fmt::format("{:g} kg", w.mass),
+         fmt::format("too light for the step {:g} s on its contacts' stiffness {:g} N/m (needs at least {:g} kg)",
+                     dt, w.kn_sum, w.kn_sum * dt * dt));
+  vn += dt * fd / w.mass;
+  w.velocity = vn * w.normal;
+}
+
 void Engine::step() {
   threads = std::max(1, threads); // ([run] threads = 0 is the runner's to share out)
   bool walls_moved = false;
@@ -144,6 +160,8 @@ void Engine::step() {
       const double gain = w.kn_sum > 0 ? std::min(w.servo_gain, 0.5 * w.servo_area / (w.kn_sum * dt)) : w.servo_gain;
       const double vn = std::clamp(gain * (w.servo_target - stress), -w.servo_max_speed, w.servo_max_speed);
       w.velocity = vn * w.normal;
+    } else if (w.dead_weight()) {
+      move_dead_weight(w);
     }
     w.point = w.point + dt * w.velocity;
   }

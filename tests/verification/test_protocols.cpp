@@ -303,6 +303,35 @@ TEST_CASE("pullout, reduced: every stage runs, the servo holds, mass is kept, th
   CHECK_THAT(early.err, Contains("no grid"));
 }
 
+TEST_CASE("pullout, reduced, under a surcharge plate: the dead weight carries its stress on average",
+          "[verification][protocol]") {
+  // plate = weight: the top plate is a dead weight of 25 kPa x the box's plan area. Over the
+  // loading stage the spheres' mean push is its load less M dv / t (the plate at rest: the load);
+  // the servo of the same run ends at 24.0 kPa and averages 19.6 kPa over the stage.
+  const auto grid = preset_grid("seed000-biaxial65", "pull_grid_w.h5", "1", "2", {{"clamp-length", "30"}, {"trim-transverse", "back"}});
+  const auto lib = ball_library();
+  const auto out = (cli_dir() / "pull_w.h5").string();
+  const Run r = solver(pullout_scene("pull_w.toml", grid, lib, "plate = \"weight\"\n") + " -q -o " + out +
+                       " --set protocol.pull_distance=0.3mm");
+  INFO(r.err);
+  REQUIRE(r.code == 0);
+  CHECK(report_value(out, "normal.load.target_reached [-]") == 1);
+  CHECK(report_value(out, "specimen.plate_stress [Pa]") == Approx(25e3).epsilon(0.03));
+  const auto stage = column(out, "stage [-]"), ps = column(out, "plate.stress [Pa]");
+  double mean = 0;
+  int n = 0;
+  for (size_t k = 0; k < ps.size(); ++k)
+    if (stage[k] == 5) {
+      mean += ps[k];
+      ++n;
+    }
+  REQUIRE(n > 100);
+  CHECK(mean / n == Approx(25e3).epsilon(0.02)); // the logged rows, 5 ms apart
+  const auto f = column(out, "pullout.force [N]");
+  CHECK(std::isfinite(f.back()));
+  CHECK(report_value(out, "pullout.peak_force [N]") > 0);
+}
+
 TEST_CASE("pullout: a grid that does not fit the box, or does not reach out of it, is refused", "[protocol][errors]") {
   const auto lib = ball_library();
   const auto out = (cli_dir() / "pull_bad.h5").string();

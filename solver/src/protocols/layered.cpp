@@ -18,6 +18,12 @@ double plate_stress(const Setup& st, size_t plate, double area) {
 void declare_normal_load(ParamSet& p, const char* stress_default, const char* stress_doc) {
   constexpr double inf = std::numeric_limits<double>::infinity();
   p.real("normal_stress", stress_default, Dim::Stress, "kPa", 0, inf, true, stress_doc);
+  p.choice("plate", "servo", {"servo", "weight"},
+           "servo: the top plate servos to the normal stress (seeds 000, 001); weight: it is a dead weight "
+           "of that stress on the specimen, a surcharge plate (seed 002), free to settle and to rise");
+  p.real("plate_mass", "0", Dim::None, "", 0, inf, false,
+         "plate = weight: the plate's mass, kg (0: the load's own, stress x area / 9.81 m/s2); the run's "
+         "density scaling multiplies it like the spheres'");
   p.real("servo_gain", "2e-6", Dim::None, "", 0, inf, true, "top plate servo gain, m/s per Pa");
   p.real("servo_max_speed", "0.05", Dim::None, "", 0, inf, true, "top plate servo speed limit, m/s");
   p.real("stress_tolerance", "0.03", Dim::None, "", 0, 1, true,
@@ -30,6 +36,8 @@ NormalLoad read_normal_load(const ParamSet& p) {
   n.tolerance = p.get_real("stress_tolerance");
   n.gain = p.get_real("servo_gain");
   n.max_speed = p.get_real("servo_max_speed");
+  n.weight = p.get_text("plate") == "weight";
+  n.mass = p.get_real("plate_mass");
   return n;
 }
 
@@ -40,21 +48,38 @@ Stage normal_load(const NormalLoad& n, const SpecimenKeys& k) {
   s.min_duration = 0.02;
   s.enter = [=](Setup& st) {
     Wall& w = st.engine.walls[n.plate];
-    w.servo = true;
     w.servo_target = n.stress;
     w.servo_area = n.area;
+    if (n.weight) {
+      constexpr double g_n = 9.80665; // standard gravity: a dead weight's mass from its load
+      w.servo = false;
+      w.load = n.stress * n.area;
+      w.mass = (n.mass > 0 ? n.mass : w.load / g_n) * st.density_scaling;
+      w.velocity = V4{};
+      report_set(st.report, "normal.load.start_time [s]", st.engine.time);
+      return;
+    }
+    w.servo = true;
     w.servo_gain = n.gain;
     w.servo_max_speed = n.max_speed;
   };
   auto on_target = [n](double stress) { return std::abs(stress - n.stress) < n.tolerance * n.stress; };
-  s.done = [=](const Setup& st) {
-    return on_target(plate_stress(st, n.plate, n.area)) && st.engine.unbalanced_force_ratio() < k.ubf;
+  // The servo's stress is the plate's now; a dead weight's the mean since the stage began, which
+  // its motion gives exactly (M dv/dt = load - push: the mean push is load - M v / t; it reaches
+  // the load when the plate has come to rest on the specimen), as its push rattles.
+  auto stress_of = [n](const Setup& st) {
+    const Wall& w = st.engine.walls[n.plate];
+    if (!n.weight)
+      return plate_stress(st, n.plate, n.area);
+    const double t = st.engine.time - report_get(st.report, "normal.load.start_time [s]");
+    return t > 0 ? (w.load - w.mass * dot(w.velocity, w.normal) / t) / n.area : 0.0;
   };
+  s.done = [=](const Setup& st) { return on_target(stress_of(st)) && st.engine.unbalanced_force_ratio() < k.ubf; };
   s.leave = [=](Setup& st) {
     const double m = report_get(st.report, "lower.mass [kg]") + report_get(st.report, "upper.mass [kg]");
     const double z = st.engine.walls[n.plate].point.z;
     report_state_volume(st, "specimen", z, n.volume(z), m, k.solid_density, layers_clump_volume(st.report));
-    const double stress = plate_stress(st, n.plate, n.area);
+    const double stress = stress_of(st);
     report_set(st.report, "specimen.plate_stress [Pa]", stress);
     // 0 when the stage ended by its time limit with the plate off the target (the test then
     // starts under another stress than asked for).

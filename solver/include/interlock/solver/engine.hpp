@@ -55,6 +55,7 @@ private:
   BondIndex bond_index_; // each sphere's bonds (threaded bond loop; made at each rebuild)
   void refresh_bonded();
   void team_step(); // pairs, walls and integration in one team (no bonds)
+  void move_dead_weight(Wall& w) const; // its velocity from its load and the spheres' push
 };
 
 } // namespace interlock::solver

@@ -28,6 +28,12 @@ struct Wall {
   double servo_area = 0;     // m2 (the stress is |F . normal| / area)
   double servo_gain = 0;     // m/s per Pa
   double servo_max_speed = 0; // m/s
+  // Dead weight (a surcharge plate, seed 002), used when mass > 0 and the servo is off: the wall
+  // moves along `normal` only, pressed towards the spheres by `load` (N, its weight included)
+  // and pushed back by them, with the engine's local damping on that net force. `mass` is the
+  // plate's inertia in kg (times the run's density scaling, like the spheres').
+  double mass = 0;
+  double load = 0;
   // Accumulated each step: force exerted by the spheres on the wall, and the normal stiffness
   // of its contacts (the servo's gain is limited by it, as in PFC).
   V4 force;
@@ -37,6 +43,7 @@ struct Wall {
   std::vector<V4> fs, mr; // shear force and rolling moment histories
   std::vector<std::int32_t> cand_id; // stable ids of cand at the last build
 
+  bool dead_weight() const { return !servo && mass > 0; }
   bool finite() const { return std::isfinite(half_u) || std::isfinite(half_v); }
   // Closest point of the wall to x; `inside` false when x is behind a one-sided plane.
   V4 closest(const V4& x) const;
