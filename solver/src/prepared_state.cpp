@@ -94,13 +94,7 @@ void start_from_state(Setup& st, const Scene& sc, RunProgress& rp) {
     fail(path, "a state after the last stage: nothing left to run");
   // Continuing with the state's own laws is the uninterrupted run, bit for bit; other laws keep
   // the state's step unless they need a shorter one.
-  auto eq = [](const contact::LinearParams& a, const contact::LinearParams& b) {
-    return a.deformability == b.deformability && a.kn == b.kn && a.ks == b.ks && a.emod == b.emod &&
-           a.kappa == b.kappa && a.gamma_n == b.gamma_n && a.mu == b.mu && a.rolling == b.rolling && a.mu_r == b.mu_r;
-  };
-  bool same = table.n == st.engine.table.n;
-  for (size_t k = 0; same && k < table.p.size(); ++k)
-    same = eq(table.p[k], st.engine.table.p[k]);
+  const bool same = table == st.engine.table;
   st.engine.table = table;
   st.report = saved.report;
   if (!same) {

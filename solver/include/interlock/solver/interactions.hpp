@@ -25,6 +25,7 @@ struct ContactTable {
     p[a * n + b] = v;
     p[b * n + a] = v;
   }
+  bool operator==(const ContactTable&) const = default;
 };
 
 // Scratch of the threaded loops, kept between steps: the bond loop's bond loads, the wall

@@ -20,6 +20,7 @@ struct LinearParams {
   double mu = 0;               // Coulomb friction coefficient
   int rolling = 0;             // rolling part id (contact/registry.hpp): 0 none, 1 elastic_plastic
   double mu_r = 0;             // rolling resistance coefficient
+  bool operator==(const LinearParams&) const = default;
 };
 
 struct Stiffness {
