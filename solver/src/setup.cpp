@@ -277,6 +277,11 @@ Setup build_setup(const Scene& sc) {
       w.servo_gain = s->params.get_real("servo_gain");
       w.servo_max_speed = s->params.get_real("servo_max_speed");
     }
+    if (const double load = s->params.get_real("load"); load > 0) {
+      if (w.servo)
+        fail(where(sc, *s), "load", s->params.value_text("load"), "a wall is a dead weight or a servo, not both (servo_stress > 0)");
+      make_dead_weight(w, load, s->params.get_real("mass"), st.density_scaling);
+    }
     e.walls.push_back(w);
   }
 

@@ -35,6 +35,14 @@ bool Wall::touch(const V4& x, V4& n, double& ov) const {
   return true;
 }
 
+void make_dead_weight(Wall& w, double load, double mass, double density_scaling) {
+  constexpr double g_n = 9.80665; // standard gravity: a dead weight's mass from its load
+  w.servo = false;
+  w.load = load;
+  w.mass = (mass > 0 ? mass : load / g_n) * density_scaling;
+  w.velocity = V4{};
+}
+
 void add_membrane(std::vector<Wall>& walls, const MembraneSpec& m) {
   constexpr double pi = 3.14159265358979323846;
   const double half_w = m.radius * std::tan(pi / m.segments), half_h = m.height / (2 * m.layers);

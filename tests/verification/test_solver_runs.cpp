@@ -105,6 +105,29 @@ TEST_CASE("the servo holds the target stress on a settled packing", "[verificati
     CHECK(std::isfinite(x));
 }
 
+TEST_CASE("a dead-weight top wall (load, mass) carries its load on a packing", "[verification][solver]") {
+  // The servo's box with the top wall a 25 N dead weight (10 kPa on its 50 x 50 mm) of 2 kg
+  // instead: over its last 0.2 s its mean push is the load less M dv/dt, the load to 1 %.
+  std::string text = kBox;
+  const auto at = text.find("servo_stress");
+  text = text.substr(0, at) + "load = \"25 N\"\nmass = 2\n";
+  text.replace(text.find("DURATION"), 8, "0.8 s");
+  text.replace(text.find("THREADS"), 7, "1");
+  const auto sc = cli_dir() / "weight.toml";
+  std::ofstream(sc) << text;
+  const auto out = (cli_dir() / "weight.h5").string();
+  const Run r = solver(sc.string() + " -q -o " + out);
+  INFO(r.err);
+  REQUIRE(r.code == 0);
+  const auto stress = column(out, "wall.top.normal_stress [Pa]"), z = column(out, "wall.top.z [m]");
+  double mean = 0;
+  for (size_t k = stress.size() - 200; k < stress.size(); ++k)
+    mean += stress[k] / 200;
+  CHECK(mean == Approx(1e4).epsilon(0.01));
+  CHECK(z.back() < 0.1); // it came down on the packing
+  CHECK(z.back() > 0.0052); // above the 200 spheres packed solid (5.2 mm over the base)
+}
+
 TEST_CASE("a killed run resumes from its checkpoint and ends bit-identical", "[verification][solver]") {
   for (int threads : {1, 2}) {
     INFO("threads " << threads);
@@ -217,6 +240,9 @@ TEST_CASE("bad scenes: one line naming the key, non-zero exit, no run file", "[s
       {"[wall.q]\nnormal = [0, 0, 0]\nmaterial = \"wall\"\n", "normal"},
       {"[wall.q]\nmaterial = \"rubber\"\n", "rubber"},
       {"[spheres.more]\ncount = 3\nradius = \"nan mm\"\n", "not a finite"},
+      {"[wall.lid]\npoint = [0, 0, 0.2]\nnormal = [0, 0, -1]\nservo_stress = \"5 kPa\"\nservo_area = 0.01\n"
+       "load = \"20 N\"\nmaterial = \"wall\"\n", "load = '20 N'"},
+      {"[wall.lid]\npoint = [0, 0, 0.2]\nnormal = [0, 0, -1]\nload = \"-20 N\"\nmaterial = \"wall\"\n", "load"},
   };
   for (const auto& c : cases) {
     fs::remove(out);

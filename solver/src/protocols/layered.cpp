@@ -51,11 +51,7 @@ Stage normal_load(const NormalLoad& n, const SpecimenKeys& k) {
     w.servo_target = n.stress;
     w.servo_area = n.area;
     if (n.weight) {
-      constexpr double g_n = 9.80665; // standard gravity: a dead weight's mass from its load
-      w.servo = false;
-      w.load = n.stress * n.area;
-      w.mass = (n.mass > 0 ? n.mass : w.load / g_n) * st.density_scaling;
-      w.velocity = V4{};
+      make_dead_weight(w, n.stress * n.area, n.mass, st.density_scaling);
       report_set(st.report, "normal.load.start_time [s]", st.engine.time);
       return;
     }

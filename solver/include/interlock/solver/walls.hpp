@@ -52,6 +52,10 @@ struct Wall {
   bool touch(const V4& x, V4& n, double& overlap) const;
 };
 
+// Makes `w` a dead weight pressed towards the spheres by `load` (N), of `mass` kg (0: the load's
+// own, load / 9.80665 m/s2) times the run's density scaling; the servo off, at rest.
+void make_dead_weight(Wall& w, double load, double mass, double density_scaling);
+
 // A membrane (seed 004): rectangles on the faces of a regular prism of `segments` sides around
 // the cylinder of `radius` about the vertical axis through `centre` (its base), tangent at the
 // radius, in `layers` rows over `height`. Each moves along its inward normal only (radially)
