@@ -30,8 +30,8 @@ struct Wall {
   double servo_max_speed = 0; // m/s
   // Dead weight (a surcharge plate, seed 002), used when mass > 0 and the servo is off: the wall
   // moves along `normal` only, pressed towards the spheres by `load` (N, its weight included)
-  // and pushed back by them, with the engine's local damping on that net force. `mass` is the
-  // plate's inertia in kg (times the run's density scaling, like the spheres').
+  // and pushed back by them, with no damping of its own (Engine::move_dead_weight). `mass` is
+  // the plate's inertia in kg (times the run's density scaling, like the spheres').
   double mass = 0;
   double load = 0;
   // Accumulated each step: force exerted by the spheres on the wall, and the normal stiffness

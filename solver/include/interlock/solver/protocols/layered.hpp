@@ -41,9 +41,10 @@ double plate_stress(const Setup& st, size_t plate, double area);
 // The loading stage "normal.load": the plate servos to `stress` (or, with `weight`, becomes a
 // dead weight of stress x area on the specimen, of mass `mass` kg, 0: that load's own mass,
 // times the density scaling) and the stage ends when the plate stress is within `tolerance` of
-// it in equilibrium. The plate keeps that control for the rest of the run. Its end reports the specimen
-// (specimen.*: height from the floor z = 0, dry density over the volume `volume(top z)`, the
-// lower + upper layers' mass), and pull.plate_z0 [m], the plate height settlements count from.
+// it in equilibrium. The plate keeps that control for the rest of the run. Its end reports the
+// specimen (specimen.*: height from the floor z = 0, dry density over the volume `volume(top
+// z)`, the lower + upper layers' mass), and pull.plate_z0 [m], the plate height settlements
+// count from.
 struct NormalLoad {
   size_t plate = 0;
   double area = 0, stress = 0, tolerance = 0.03, gain = 0, max_speed = 0;
