@@ -74,8 +74,8 @@ servo_max_speed = 0.2
 )";
 
 std::string scene(const std::string& name, const std::string& duration, int threads,
-                  const std::string& extra = "") {
-  std::string s = kBox;
+                  const std::string& extra = "", const std::string& box = kBox) {
+  std::string s = box;
   s.replace(s.find("DURATION"), 8, duration);
   s.replace(s.find("THREADS"), 7, std::to_string(threads));
   const auto p = cli_dir() / name;
@@ -108,15 +108,10 @@ TEST_CASE("the servo holds the target stress on a settled packing", "[verificati
 TEST_CASE("a dead-weight top wall (load, mass) carries its load on a packing", "[verification][solver]") {
   // The servo's box with the top wall a 25 N dead weight (10 kPa on its 50 x 50 mm) of 2 kg
   // instead: over its last 0.2 s its mean push is the load less M dv/dt, the load to 1 %.
-  std::string text = kBox;
-  const auto at = text.find("servo_stress");
-  text = text.substr(0, at) + "load = \"25 N\"\nmass = 2\n";
-  text.replace(text.find("DURATION"), 8, "0.8 s");
-  text.replace(text.find("THREADS"), 7, "1");
-  const auto sc = cli_dir() / "weight.toml";
-  std::ofstream(sc) << text;
+  const std::string box = kBox;
+  const auto sc = scene("weight.toml", "0.8 s", 1, "", box.substr(0, box.find("servo_stress")) + "load = \"25 N\"\nmass = 2\n");
   const auto out = (cli_dir() / "weight.h5").string();
-  const Run r = solver(sc.string() + " -q -o " + out);
+  const Run r = solver(sc + " -q -o " + out);
   INFO(r.err);
   REQUIRE(r.code == 0);
   const auto stress = column(out, "wall.top.normal_stress [Pa]"), z = column(out, "wall.top.z [m]");
