@@ -138,8 +138,8 @@ int main(int argc, char** argv) {
   const double gsec = run_steps(gs.engine, gsteps);
   std::printf("bench_solver_bodies: 1 m x 1 m 65 mm biaxial grid (%zu spheres, %zu bonds), threads %d: "
               "%.2f M sphere-steps/s, %.2f M bond-steps/s (dt %.3g s), memory %.0f B/sphere\n",
-              gs.engine.p.size(), gs.engine.bonds.size(), threads,
-              gs.engine.p.size() * gsteps / gsec / 1e6, gs.engine.bonds.size() * gsteps / gsec / 1e6, gs.engine.dt,
+              gs.engine.p.size(), gs.engine.bond_count(), threads,
+              gs.engine.p.size() * gsteps / gsec / 1e6, gs.engine.bond_count() * gsteps / gsec / 1e6, gs.engine.dt,
               (rss_kb() - grss0) * 1024.0 / gs.engine.p.size());
   fs::remove_all(dir);
   return 0;

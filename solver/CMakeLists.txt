@@ -8,12 +8,13 @@ add_library(interlock_solver
 target_include_directories(interlock_solver PUBLIC include)
 target_link_libraries(interlock_solver PUBLIC interlock_core OpenMP::OpenMP_CXX PRIVATE tomlplusplus::tomlplusplus)
 # The solver is built for the building machine (the build is on the machine that runs it): AVX2
-# and FMA (x86-64-v3) where it has them, else x86-64-v2; the pair loop (pair_forces.cpp) with
-# AVX-512 (x86-64-v4, 8 doubles a vector) where the machine has that. -fno-math-errno and
-# -fno-trapping-math let the compiler vectorise sqrt and the branch-free selects; no fused
-# multiply-adds (-ffp-contract=off), so the pair loop's results are the same IEEE ones whatever
-# the vector width (checked: bench_solver's state hash). Only the pair loop gets AVX-512: Eigen's
-# 8-wide reductions elsewhere (clumps, grids) would sum in another order than its 4-wide ones.
+# and FMA (x86-64-v3) where it has them, else x86-64-v2; the pair loop (pair_forces.cpp) and the
+# bond law (contact/parallel_bond.cpp) with AVX-512 (x86-64-v4, 8 doubles a vector) where the
+# machine has that. -fno-math-errno and -fno-trapping-math let the compiler vectorise sqrt and
+# the branch-free selects; no fused multiply-adds (-ffp-contract=off), so their results are the
+# same IEEE ones whatever the vector width (checked: bench_solver's state hash, a ballast
+# checkpoint byte for byte). Only these two get AVX-512: Eigen's 8-wide reductions elsewhere
+# (clumps, grids) would sum in another order than its 4-wide ones.
 include(CheckCXXSourceRuns)
 check_cxx_source_runs("int main() { return __builtin_cpu_supports(\"avx2\") && __builtin_cpu_supports(\"fma\") ? 0 : 1; }"
                       INTERLOCK_HOST_AVX2)
@@ -26,7 +27,8 @@ else()
 endif()
 target_compile_options(interlock_solver PRIVATE -O3 ${INTERLOCK_ARCH} -fno-math-errno -fno-trapping-math -ffp-contract=off)
 if(INTERLOCK_HOST_AVX512)
-  set_source_files_properties(src/pair_forces.cpp PROPERTIES COMPILE_OPTIONS "-march=x86-64-v4;-mprefer-vector-width=512")
+  set_source_files_properties(src/pair_forces.cpp src/contact/parallel_bond.cpp PROPERTIES COMPILE_OPTIONS
+                              "-march=x86-64-v4;-mprefer-vector-width=512")
 endif()
 
 add_executable(solver app/main.cpp)

@@ -1,108 +1,104 @@
-// Parallel bonds over the bond list, in batches like the pair loop (pair_forces.cpp): the intact
-// bonds' kinematics, constants and state are gathered into arrays, the bond law runs over them
-// (contact::bond_batch_law, vectorised), and the state and loads are written back in bond order.
-// With threads, each takes a range of bonds and keeps their loads; then each thread adds to its
-// own spheres their bonds' loads in bond order (BondIndex): the one-thread sums, bit for bit.
+// Parallel bonds over the bond blocks, in the pair loop's layout (pair_forces.cpp): the intact
+// bonds' constants and state stay in blocks of arrays between steps (BondBlocks); each step
+// gathers only the spheres' kinematics into a batch, runs the bond law over the block
+// (contact::bond_batch_law, vectorised) and adds the loads in bond order. With threads, each
+// takes a range of blocks and keeps their loads; then each thread adds to its own spheres their
+// bonds' loads in bond order (the index): the one-thread sums, bit for bit.
 #include "interlock/solver/interactions.hpp"
 
 #include <algorithm>
+#include <array>
 #include <cmath>
+#include <map>
 #include <omp.h>
 
 namespace interlock::solver {
 namespace {
 
 using contact::BondBatch;
+using contact::BondBlock;
+using contact::kBondBatch;
 
-// Bond k into the batch (an intact one).
-void gather(const Particles& P, const contact::Bond& bd, long k, const ContactTable& t, double dt, BondBatch& b) {
-  const int q = b.n++;
-  const int i = P.index_of[bd.a], j = P.index_of[bd.b];
-  b.k[q] = static_cast<std::int32_t>(k), b.i[q] = i, b.j[q] = j;
-  const V4 &pi = P.pos[i], &pj = P.pos[j], &vi = P.vel[i], &vj = P.vel[j], &wi = P.omega[i], &wj = P.omega[j];
-  b.dx[q] = pj.x - pi.x, b.dy[q] = pj.y - pi.y, b.dz[q] = pj.z - pi.z, b.ra[q] = pi.w, b.rb[q] = pj.w;
-  b.vax[q] = vi.x, b.vay[q] = vi.y, b.vaz[q] = vi.z, b.vbx[q] = vj.x, b.vby[q] = vj.y, b.vbz[q] = vj.z;
-  b.wax[q] = wi.x, b.way[q] = wi.y, b.waz[q] = wi.z, b.wbx[q] = wj.x, b.wby[q] = wj.y, b.wbz[q] = wj.z;
-  const auto& law = bd.law;
-  b.d0[q] = bd.d0, b.kn[q] = bd.kn, b.ks[q] = bd.ks, b.area[q] = bd.area, b.inertia[q] = bd.inertia;
-  b.polar[q] = bd.polar, b.rbar[q] = bd.rbar;
-  b.eps1[q] = law.eps1, b.eps2[q] = law.eps2, b.l1[q] = law.l1, b.l2[q] = law.l2, b.l3[q] = law.l3;
-  b.viscous[q] = law.tau_v > 0 ? 1.0 : 0.0;
-  b.relax[q] = law.tau_v > 0 ? std::exp(-dt / law.tau_v) : 1.0;
-  b.sigma_c[q] = law.sigma_c, b.tau_c[q] = law.tau_c;
-  const auto& prm = t.get(P.material[i], P.material[j]);
-  const auto s = contact::stiffness(prm, std::min(pi.w, pj.w), pi.w + pj.w);
-  b.ckn[q] = s.kn, b.cks[q] = s.ks, b.cgn[q] = prm.gamma_n, b.cmu[q] = prm.mu;
-  b.im[q] = P.inv_mass_c[i] + P.inv_mass_c[j];
-  b.last[q] = bd.last_distance, b.fn[q] = bd.fn, b.mt[q] = bd.mt, b.fv[q] = bd.fv;
-  b.fsx[q] = bd.fs.x, b.fsy[q] = bd.fs.y, b.fsz[q] = bd.fs.z;
-  b.mbx[q] = bd.mb.x, b.mby[q] = bd.mb.y, b.mbz[q] = bd.mb.z;
-  b.cfx[q] = bd.contact_fs.x, b.cfy[q] = bd.contact_fs.y, b.cfz[q] = bd.contact_fs.z;
+// The spheres' kinematics and the rows' constants of block c into the batch.
+void gather(const Particles& P, const BondBlock& c, const contact::BondRows& L, BondBatch& b) {
+  auto row = [&](int q0, int q1, int r) {
+    for (int q = q0; q < q1; ++q) {
+      b.eps1[q] = L.eps1[r], b.eps2[q] = L.eps2[r], b.l1[q] = L.l1[r], b.l2[q] = L.l2[r], b.l3[q] = L.l3[r];
+      b.sigma_c[q] = L.sigma_c[r], b.tau_c[q] = L.tau_c[r], b.viscous[q] = L.viscous[r];
+      b.relax[q] = L.relax[r], b.cgn[q] = L.cgn[r], b.cmu[q] = L.cmu[r];
+    }
+  };
+  if (c.one_row >= 0 && b.filled_row != c.one_row) { // (the batch still holds it from the last block: kept)
+    row(0, kBondBatch, c.one_row);
+    b.filled_row = c.one_row;
+  } else if (c.one_row < 0) {
+    for (int q = 0; q < c.n; ++q)
+      row(q, q + 1, c.row[q]);
+    b.filled_row = -1;
+  }
+  for (int q = 0; q < c.n; ++q) {
+    const int i = c.i[q], j = c.j[q];
+    const V4 &pi = P.pos[i], &pj = P.pos[j], &vi = P.vel[i], &vj = P.vel[j], &wi = P.omega[i], &wj = P.omega[j];
+    b.dx[q] = pj.x - pi.x, b.dy[q] = pj.y - pi.y, b.dz[q] = pj.z - pi.z, b.ra[q] = pi.w, b.rb[q] = pj.w;
+    b.vax[q] = vi.x, b.vay[q] = vi.y, b.vaz[q] = vi.z, b.vbx[q] = vj.x, b.vby[q] = vj.y, b.vbz[q] = vj.z;
+    b.wax[q] = wi.x, b.way[q] = wi.y, b.waz[q] = wi.z, b.wbx[q] = wj.x, b.wby[q] = wj.y, b.wbz[q] = wj.z;
+    b.im[q] = P.inv_mass_c[i] + P.inv_mass_c[j];
+  }
 }
 
-// The batch's state back into the bonds, and its loads into `force` / `torque` (the state's)
-// or, with `load`, into load[3k ..] (force on b with w = 1, torque on a, torque on b; a bond
-// that broke gets w = 0); returns how many bonds broke. A broken bond keeps no force or moment.
-int scatter(std::vector<contact::Bond>& bonds, BondBatch& b, std::vector<V4>& force, std::vector<V4>& torque,
-            V4* load) {
+// A bond that broke in this step: its record marked, its force and moments cleared.
+void mark_broken(contact::Bond& bd, const BondBlock& c, int q) {
+  bd.last_distance = c.last[q];
+  bd.broken = true;
+  bd.fn = bd.mt = bd.fv = 0;
+  bd.fs = bd.mb = bd.contact_fs = V4{};
+}
+
+// The batch's loads into `force` / `torque` (the state's) or, with `load`, into load[3g ..] from
+// the block's first position g0 (force on b with w = 1, torque on a, torque on b; w = 0 for a
+// bond that broke); returns how many bonds broke.
+int scatter(std::vector<contact::Bond>& bonds, const std::int32_t* rec, const BondBlock& c, const BondBatch& b,
+            std::vector<V4>& force, std::vector<V4>& torque, V4* load, long g0) {
   int broke = 0;
-  for (int q = 0; q < b.n; ++q) {
-    auto& bd = bonds[b.k[q]];
-    bd.last_distance = b.last[q];
+  for (int q = 0; q < c.n; ++q) {
     if (b.broke[q] != 0) {
-      bd.broken = true;
-      bd.fn = bd.mt = bd.fv = 0;
-      bd.fs = bd.mb = V4{};
+      mark_broken(bonds[rec[g0 + q]], c, q);
       if (load)
-        load[3 * b.k[q]].w = 0;
+        load[3 * (g0 + q)].w = 0;
       ++broke;
       continue;
     }
-    bd.fn = b.fn[q], bd.mt = b.mt[q], bd.fv = b.fv[q];
-    bd.fs.x = b.fsx[q], bd.fs.y = b.fsy[q], bd.fs.z = b.fsz[q];
-    bd.mb.x = b.mbx[q], bd.mb.y = b.mby[q], bd.mb.z = b.mbz[q];
-    bd.contact_fs.x = b.cfx[q], bd.contact_fs.y = b.cfy[q], bd.contact_fs.z = b.cfz[q];
     const V4 fb{b.fbx[q], b.fby[q], b.fbz[q], 0};
     const V4 ta{b.tax[q], b.tay[q], b.taz[q], 0}, tb{b.tbx[q], b.tby[q], b.tbz[q], 0};
     if (load) {
-      V4* l = load + 3 * b.k[q];
+      V4* l = load + 3 * (g0 + q);
       l[0] = V4{fb.x, fb.y, fb.z, 1}, l[1] = ta, l[2] = tb;
       continue;
     }
-    const int i = b.i[q], j = b.j[q];
+    const int i = c.i[q], j = c.j[q];
     add(force[j], fb);
     sub(force[i], fb);
     add(torque[j], tb);
     add(torque[i], ta);
   }
-  b.n = 0;
   return broke;
 }
 
-// Bonds [lo, hi) through the batch.
-int bond_range(const Particles& P, std::vector<contact::Bond>& bonds, long lo, long hi, const ContactTable& t,
-               double dt, BondBatch& b, std::vector<V4>& force, std::vector<V4>& torque, V4* load) {
+// Blocks [lo, hi).
+int block_range(Particles& P, BondBlocks& B, std::vector<contact::Bond>& bonds, long lo, long hi, double dt,
+                BondBatch& b, V4* load) {
   int broke = 0;
+  b.filled_row = -1; // (the rows may have changed since the last step, or the engine)
   for (long k = lo; k < hi; ++k) {
-    if (k + 4 < hi) { // a bond is five cache lines: on their way a few bonds ahead
-      const char* ahead = reinterpret_cast<const char*>(&bonds[k + 4]);
-      for (size_t o = 0; o < sizeof(contact::Bond); o += 64)
+    BondBlock& c = B.block[k];
+    if (k + 1 < hi) { // the next block on its way (about 5 kB)
+      const char* ahead = reinterpret_cast<const char*>(&B.block[k + 1]);
+      for (size_t o = 0; o < sizeof(BondBlock); o += 64)
         __builtin_prefetch(ahead + o);
     }
-    if (bonds[k].broken) {
-      if (load)
-        load[3 * k].w = 0;
-      continue;
-    }
-    gather(P, bonds[k], k, t, dt, b);
-    if (b.n == contact::kBondBatch) {
-      contact::bond_batch_law(b, dt);
-      broke += scatter(bonds, b, force, torque, load);
-    }
-  }
-  if (b.n > 0) {
-    contact::bond_batch_law(b, dt);
-    broke += scatter(bonds, b, force, torque, load);
+    gather(P, c, B.rows, b);
+    contact::bond_batch_law(c, b, dt);
+    broke += scatter(bonds, B.rec.data(), c, b, P.force, P.torque, load, k * kBondBatch);
   }
   return broke;
 }
@@ -115,54 +111,143 @@ BondBatch& thread_batch() {
 
 } // namespace
 
-void BondIndex::build(const Particles& P, const std::vector<contact::Bond>& bonds) {
+void BondBlocks::build(const Particles& P, const std::vector<contact::Bond>& bonds, const ContactTable& t,
+                       double step) {
+  const auto intact =
+      static_cast<size_t>(std::count_if(bonds.begin(), bonds.end(), [](const auto& bd) { return !bd.broken; }));
+  block.clear();
+  block.shrink_to_fit();
+  block.reserve((intact + kBondBatch - 1) / kBondBatch);
+  rec.clear(), id_a.clear(), id_b.clear();
+  rec.reserve(intact), id_a.reserve(intact), id_b.reserve(intact);
+  rows = {};
+  std::map<std::array<double, 10>, int> row_of; // law and material pair -> row
+  for (size_t k = 0; k < bonds.size(); ++k) {
+    const auto& bd = bonds[k];
+    if (bd.broken)
+      continue;
+    if (block.empty() || block.back().n == kBondBatch)
+      block.emplace_back();
+    BondBlock& c = block.back();
+    const int q = c.n++;
+    const auto& law = bd.law;
+    rec.push_back(static_cast<std::int32_t>(k)), id_a.push_back(bd.a), id_b.push_back(bd.b);
+    const int ma = P.material[P.index_of[bd.a]], mb = P.material[P.index_of[bd.b]];
+    const std::array<double, 10> key{law.eps1,    law.eps2,  law.l1,   law.l2, law.l3, law.sigma_c,
+                                     law.tau_c,   law.tau_v, double(ma), double(mb)};
+    auto [it, fresh] = row_of.try_emplace(key, static_cast<int>(rows.eps1.size()));
+    if (fresh) {
+      rows.eps1.push_back(law.eps1), rows.eps2.push_back(law.eps2), rows.l1.push_back(law.l1);
+      rows.l2.push_back(law.l2), rows.l3.push_back(law.l3), rows.sigma_c.push_back(law.sigma_c);
+      rows.tau_c.push_back(law.tau_c), rows.tau_v.push_back(law.tau_v);
+      rows.mat_a.push_back(ma), rows.mat_b.push_back(mb);
+    }
+    c.row[q] = it->second;
+    c.d0[q] = bd.d0, c.kn[q] = bd.kn, c.ks[q] = bd.ks, c.rbar[q] = bd.rbar;
+    c.last[q] = bd.last_distance, c.fn[q] = bd.fn, c.mt[q] = bd.mt, c.fv[q] = bd.fv;
+    c.fsx[q] = bd.fs.x, c.fsy[q] = bd.fs.y, c.fsz[q] = bd.fs.z;
+    c.mbx[q] = bd.mb.x, c.mby[q] = bd.mb.y, c.mbz[q] = bd.mb.z;
+    c.cfx[q] = bd.contact_fs.x, c.cfy[q] = bd.contact_fs.y, c.cfz[q] = bd.contact_fs.z;
+  }
+  for (auto& c : block) {
+    c.one_row = c.row[0];
+    for (int q = 1; q < c.n; ++q)
+      c.one_row = c.row[q] == c.one_row ? c.one_row : -1;
+  }
+  const size_t nr = rows.eps1.size();
+  rows.viscous.resize(nr), rows.relax.resize(nr), rows.cgn.resize(nr), rows.cmu.resize(nr);
+  place(P);
+  constants(P, t, step);
+}
+
+void BondBlocks::place(const Particles& P) {
   const size_t n = P.size();
   start.assign(n + 1, 0);
-  for (const auto& bd : bonds) {
-    ++start[P.index_of[bd.a] + 1];
-    ++start[P.index_of[bd.b] + 1];
+  for (size_t k = 0; k < block.size(); ++k) {
+    auto& c = block[k];
+    for (int q = 0; q < c.n; ++q) {
+      const size_t g = k * kBondBatch + q;
+      c.i[q] = P.index_of[id_a[g]], c.j[q] = P.index_of[id_b[g]];
+      ++start[c.i[q] + 1];
+      ++start[c.j[q] + 1];
+    }
   }
   for (size_t s = 0; s < n; ++s)
     start[s + 1] += start[s];
   entry.resize(start[n]);
   std::vector<std::int32_t> fill(start.begin(), start.end() - 1);
-  for (size_t k = 0; k < bonds.size(); ++k) { // in bond order: each sphere's list ascends
-    entry[fill[P.index_of[bonds[k].a]]++] = static_cast<std::int32_t>(2 * k);
-    entry[fill[P.index_of[bonds[k].b]]++] = static_cast<std::int32_t>(2 * k + 1);
-  }
-  spheres = n;
-  bond_count = bonds.size();
+  for (size_t k = 0; k < block.size(); ++k) // in bond order: each sphere's list ascends
+    for (int q = 0; q < block[k].n; ++q) {
+      const auto g = static_cast<std::int32_t>(k * kBondBatch + q);
+      entry[fill[block[k].i[q]]++] = 2 * g;
+      entry[fill[block[k].j[q]]++] = 2 * g + 1;
+    }
 }
 
-int bond_forces(Particles& P, std::vector<contact::Bond>& bonds, const ContactTable& t, double dt,
-                const ThreadRanges& r, const BondIndex& index, ThreadBuffers& buf) {
-  const long nb = static_cast<long>(bonds.size());
+void BondBlocks::constants(const Particles& P, const ContactTable& t, double step) {
+  for (size_t r = 0; r < rows.eps1.size(); ++r) {
+    const auto& prm = t.get(rows.mat_a[r], rows.mat_b[r]);
+    rows.cgn[r] = prm.gamma_n, rows.cmu[r] = prm.mu;
+    rows.viscous[r] = rows.tau_v[r] > 0 ? 1.0 : 0.0;
+    rows.relax[r] = rows.tau_v[r] > 0 ? std::exp(-step / rows.tau_v[r]) : 1.0;
+  }
+  for (auto& c : block)
+    for (int q = 0; q < c.n; ++q) {
+      const int i = c.i[q], j = c.j[q];
+      const double ri = P.pos[i].w, rj = P.pos[j].w;
+      const auto s = contact::stiffness(t.get(P.material[i], P.material[j]), std::min(ri, rj), ri + rj);
+      c.ckn[q] = s.kn, c.cks[q] = s.ks;
+    }
+  table = t;
+  dt = step;
+}
+
+void BondBlocks::store(std::vector<contact::Bond>& bonds) const {
+  for (size_t k = 0; k < block.size(); ++k) {
+    const auto& c = block[k];
+    for (int q = 0; q < c.n; ++q) {
+      auto& bd = bonds[rec[k * kBondBatch + q]];
+      if (bd.broken)
+        continue; // broke in the last step: its record is already final
+      bd.last_distance = c.last[q], bd.fn = c.fn[q], bd.mt = c.mt[q], bd.fv = c.fv[q];
+      bd.fs.x = c.fsx[q], bd.fs.y = c.fsy[q], bd.fs.z = c.fsz[q];
+      bd.mb.x = c.mbx[q], bd.mb.y = c.mby[q], bd.mb.z = c.mbz[q];
+      bd.contact_fs.x = c.cfx[q], bd.contact_fs.y = c.cfy[q], bd.contact_fs.z = c.cfz[q];
+    }
+  }
+}
+
+int bond_forces(Particles& P, BondBlocks& B, std::vector<contact::Bond>& bonds, const ContactTable& t, double dt,
+                const ThreadRanges& r, ThreadBuffers& buf) {
+  if (B.dt != dt || !(B.table == t))
+    B.constants(P, t, dt);
+  const long nb = static_cast<long>(B.block.size());
   const int n = static_cast<int>(P.size());
   const int threads = r.size() == n ? r.threads() : 1;
-  if (threads <= 1 || index.spheres != P.size() || index.bond_count != bonds.size())
-    return bond_range(P, bonds, 0, nb, t, dt, thread_batch(), P.force, P.torque, nullptr);
-  buf.bond_load.resize(3 * static_cast<size_t>(nb));
+  if (threads <= 1 || B.start.size() != P.size() + 1)
+    return block_range(P, B, bonds, 0, nb, dt, thread_batch(), nullptr);
+  buf.bond_load.resize(3 * static_cast<size_t>(nb) * kBondBatch);
   V4* load = buf.bond_load.data();
   int broke = 0;
 #pragma omp parallel num_threads(threads) reduction(+ : broke)
   {
     if (omp_get_num_threads() != threads) { // a smaller team (nested, limited): one thread
 #pragma omp single
-      broke += bond_range(P, bonds, 0, nb, t, dt, thread_batch(), P.force, P.torque, nullptr);
+      broke += block_range(P, B, bonds, 0, nb, dt, thread_batch(), nullptr);
     } else {
       const int q = omp_get_thread_num();
       const long lo = nb * q / threads, hi = nb * (q + 1) / threads;
-      broke += bond_range(P, bonds, lo, hi, t, dt, thread_batch(), P.force, P.torque, load);
+      broke += block_range(P, B, bonds, lo, hi, dt, thread_batch(), load);
 #pragma omp barrier
       // Each sphere of the thread's range takes its bonds' loads in bond order, with the
       // operations of the one-thread loop (on b: +force, +torque b; on a: -force, +torque a).
       for (int s = r.cut[q]; s < r.cut[q + 1]; ++s)
-        for (std::int32_t e = index.start[s]; e < index.start[s + 1]; ++e) {
-          const V4* l = load + 3 * (index.entry[e] >> 1);
+        for (std::int32_t e = B.start[s]; e < B.start[s + 1]; ++e) {
+          const V4* l = load + 3 * (B.entry[e] >> 1);
           if (l[0].w == 0)
             continue; // broken
           const V4 f{l[0].x, l[0].y, l[0].z, 0};
-          if (index.entry[e] & 1) {
+          if (B.entry[e] & 1) {
             add(P.force[s], f);
             add(P.torque[s], l[2]);
           } else {

@@ -143,7 +143,7 @@ void save(const std::string& path, const Engine& e, const RunProgress& r, std::u
     o.pod(static_cast<std::uint64_t>(e.walls.size()));
     for (auto& w : m.walls)
       wall(o, w);
-    o.vec(e.bonds);
+    o.vec(const_cast<std::vector<contact::Bond>&>(e.bonds())); // (the records made current)
     o.pod(static_cast<std::uint64_t>(e.clumps.size()));
     for (auto& c : m.clumps)
       clump(o, c);
@@ -204,7 +204,7 @@ template <class Check> void load(const std::string& path, Engine& e, RunProgress
   e.walls.resize(n);
   for (auto& w : e.walls)
     wall(i, w);
-  i.vec(e.bonds);
+  i.vec(e.edit_bonds());
   i.pod(n);
   e.clumps.resize(n);
   for (auto& c : e.clumps)

@@ -19,7 +19,7 @@ void Engine::rebuild() {
       rmax = std::max(rmax, q.w);
     p.permute(spatial_order(p, 2 * rmax + nl.skin));
   }
-  if (bonds_seen_ != bonds.size())
+  if (bonds_seen_ != bonds_.size())
     refresh_bonded();
   nl.build(p, [&](int a, int b) {
     if (p.body[a] >= 0 && p.body[a] == p.body[b])
@@ -32,26 +32,40 @@ void Engine::rebuild() {
     return bonded_.count((static_cast<std::uint64_t>(x) << 32) | y) != 0;
   }, threads, &ranges_);
   build_wall_candidates(p, walls, nl.skin);
-  if (!bonds.empty())
-    bond_index_.build(p, bonds);
+  if (blocks_valid_)
+    blocks_.place(p);
   clump_order_ = clump_memory_order(p, clumps);
+}
+
+const std::vector<contact::Bond>& Engine::bonds() const {
+  if (records_stale_) {
+    blocks_.store(bonds_);
+    records_stale_ = false;
+  }
+  return bonds_;
+}
+
+std::vector<contact::Bond>& Engine::edit_bonds() {
+  bonds();
+  blocks_valid_ = false;
+  return bonds_;
 }
 
 void Engine::refresh_bonded() {
   bonded_.clear();
-  for (const auto& b : bonds)
+  for (const auto& b : bonds_)
     if (!b.broken) {
       std::uint32_t x = static_cast<std::uint32_t>(b.a), y = static_cast<std::uint32_t>(b.b);
       if (x > y)
         std::swap(x, y);
       bonded_.insert((static_cast<std::uint64_t>(x) << 32) | y);
     }
-  bonds_seen_ = bonds.size();
+  bonds_seen_ = bonds_.size();
 }
 
 double Engine::critical_dt(double safety) const {
   std::vector<double> kt(p.size(), 0.0), kr(p.size(), 0.0);
-  for (const auto& b : bonds) {
+  for (const auto& b : bonds_) { // (constants: current in the records)
     if (b.broken)
       continue;
     const int i = p.index_of[b.a], j = p.index_of[b.b];
@@ -127,21 +141,28 @@ void Engine::step() {
     const V4 d = w.point - w.point0;
     walls_moved |= dot(d, d) > 0.25 * nl.skin * nl.skin;
   }
-  if (walls_moved || nl.stale(p, ranges_) || bonds_seen_ != bonds.size())
+  if (walls_moved || nl.stale(p, ranges_) || bonds_seen_ != bonds_.size())
     rebuild();
   nl.balance(threads, ranges_);
   for (auto& w : walls) {
     w.force = V4{};
     w.kn_sum = 0;
   }
-  if (bonds.empty() && ranges_.threads() > 1 && ranges_.size() == static_cast<int>(p.size())) {
+  if (bonds_.empty() && ranges_.threads() > 1 && ranges_.size() == static_cast<int>(p.size())) {
     team_step();
   } else {
     pair_forces(p, nl, table, dt, ranges_); // sets the loads; bonds and walls add theirs
-    if (!bonds.empty()) {
-      const int broke = bond_forces(p, bonds, table, dt, ranges_, bond_index_, buffers);
+    if (!bonds_.empty()) {
+      if (!blocks_valid_) {
+        bonds(); // (records current before the blocks are made from them)
+        blocks_.build(p, bonds_, table, dt);
+        blocks_valid_ = true;
+      }
+      const int broke = bond_forces(p, blocks_, bonds_, table, dt, ranges_, buffers);
+      records_stale_ = true;
       if (broke > 0) {
         bonds_broken += broke;
+        edit_bonds(); // the intact bonds' state into the records, the blocks made again without the broken
         refresh_bonded();
         rebuild(); // the broken pairs become ordinary contacts
       }

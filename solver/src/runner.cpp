@@ -103,7 +103,7 @@ void write_frame(H5File& f, const Engine& e, long index) {
     fr.cfn.push_back(c.fn[k]);
     fr.cfs.push_back({c.fs[3 * k], c.fs[3 * k + 1], c.fs[3 * k + 2]});
   }
-  for (const auto& b : e.bonds) {
+  for (const auto& b : e.bonds()) {
     fr.bids.push_back({b.a, b.b});
     fr.bclass.push_back(b.cls);
     fr.bbroken.push_back(b.broken ? 1 : 0);
@@ -136,7 +136,7 @@ void write_vtk_frame(const std::string& dir, const Engine& e, long index) {
   }
   d.point_fields = {radius, id, vel, mat};
   PointField strain{"bond_strain", {}, 1}, force{"bond_fn", {}, 1};
-  for (const auto& b : e.bonds) {
+  for (const auto& b : e.bonds()) {
     if (b.broken)
       continue;
     d.lines.push_back({b.a, b.b});

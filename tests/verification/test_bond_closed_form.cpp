@@ -21,7 +21,7 @@ Engine chain(int n, const contact::BondLaw& law, double alpha) {
   for (int k = 0; k <= n; ++k)
     e.p.add({2 * R * k, 0, 0, 0}, R, sphere_mass(R), 0, -1, k == 0 ? Particles::kFixed : 0);
   for (int k = 0; k < n; ++k)
-    e.bonds.push_back(contact::make_bond(k, k + 1, R, R, 2 * R, law));
+    e.edit_bonds().push_back(contact::make_bond(k, k + 1, R, R, 2 * R, law));
   e.dt = e.critical_dt(0.5);
   return e;
 }
@@ -57,7 +57,7 @@ TEST_CASE("bonded chain in tension: k = kn_bar A_bar / n", "[verification][bond]
   const double kbond = E * kPi * R * R / (2 * R); // E* A / L
   const double elong = e.p.pos[e.p.index_of[n]].x - 2 * R * n;
   CHECK(elong == Approx(F / (kbond / n)).epsilon(1e-3));
-  for (const auto& b : e.bonds)
+  for (const auto& b : e.bonds())
     CHECK(b.fn == Approx(F).epsilon(1e-3));
 }
 
@@ -87,7 +87,7 @@ TEST_CASE("softening table: piecewise force-strain curve of a bonded pair (tange
   Engine e = engine(1e3, 1e3, 0, 0.5, 1e-6);
   e.p.add({0, 0, 0, 0}, R, sphere_mass(R), 0, -1, Particles::kFixed);
   e.p.add({2 * R, 0, 0, 0}, R, sphere_mass(R), 0, -1, Particles::kFixed);
-  e.bonds.push_back(contact::make_bond(0, 1, R, R, 2 * R, law));
+  e.edit_bonds().push_back(contact::make_bond(0, 1, R, R, 2 * R, law));
   const double v = 2 * R * 1e-2; // 1 % strain per second (1e-8 per step)
   e.p.vel[1].x = v;
   const double k = E * kPi * R * R / (2 * R) * 2 * R; // k_n A d0: force per unit strain
@@ -99,10 +99,10 @@ TEST_CASE("softening table: piecewise force-strain curve of a bonded pair (tange
     return k * (0.02 + 0.7 * 0.03 + 0.4 * (eps - 0.05));
   };
   for (double target : {0.01, 0.02, 0.035, 0.05, 0.07, 0.09}) {
-    while (e.bonds[0].strain() < target - 1e-12)
+    while (e.bonds()[0].strain() < target - 1e-12)
       e.step();
     INFO("strain " << target);
-    CHECK(e.bonds[0].fn == Approx(expected(e.bonds[0].strain())).epsilon(2e-3));
+    CHECK(e.bonds()[0].fn == Approx(expected(e.bonds()[0].strain())).epsilon(2e-3));
   }
 }
 
@@ -112,13 +112,13 @@ TEST_CASE("a bond breaks at its tensile strength and the pair then only touches"
   Engine e = engine(1e3, 1e3, 0, 0.5, 1e-6);
   e.p.add({0, 0, 0, 0}, R, sphere_mass(R), 0, -1, Particles::kFixed);
   e.p.add({2 * R, 0, 0, 0}, R, sphere_mass(R), 0, -1, Particles::kFixed);
-  e.bonds.push_back(contact::make_bond(0, 1, R, R, 2 * R, law));
+  e.edit_bonds().push_back(contact::make_bond(0, 1, R, R, 2 * R, law));
   e.p.vel[1].x = 2 * R * 10; // 1 % strain per millisecond: 1e-5 per step
   double eps_break = -1;
   for (int s = 0; s < 10000 && eps_break < 0; ++s) {
-    const double before = e.bonds[0].strain();
+    const double before = e.bonds()[0].strain();
     e.step();
-    if (e.bonds[0].broken)
+    if (e.bonds()[0].broken)
       eps_break = before;
   }
   CHECK(e.bonds_broken == 1);
@@ -134,7 +134,7 @@ TEST_CASE("a generated grid is stress-free when loaded (reference distances)", "
   const auto spec = interlock::gridgen::generate(interlock::gridgen::grid_spec(ps));
   Engine e = engine(1e4, 1e4, 0, 0.4, 1);
   add_grid(e, spec, GridPlacement{});
-  CHECK(e.bonds.size() == spec.bonds.size());
+  CHECK(e.bonds().size() == spec.bonds.size());
   e.dt = e.critical_dt(0.5);
   for (int s = 0; s < 50; ++s)
     e.step();

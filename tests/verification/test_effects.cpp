@@ -32,7 +32,7 @@ TEST_CASE("viscous bond: the Maxwell arm at a constant strain rate, F_v = k A d0
   Engine e = engine(1e3, 1e3, 0, 0.5, dt);
   e.p.add({0, 0, 0, 0}, R, sphere_mass(R), 0, -1, Particles::kFixed);
   e.p.add({2 * R, 0, 0, 0}, R, sphere_mass(R), 0, -1, Particles::kFixed);
-  e.bonds.push_back(contact::make_bond(0, 1, R, R, 2 * R, law_with(tau, 0)));
+  e.edit_bonds().push_back(contact::make_bond(0, 1, R, R, 2 * R, law_with(tau, 0)));
   e.p.vel[1].x = 2 * R * rate;
   const double kA = E / (2 * R) * kPi * R * R; // k_n A
   double t = 0;
@@ -41,8 +41,8 @@ TEST_CASE("viscous bond: the Maxwell arm at a constant strain rate, F_v = k A d0
       e.step(), t += dt;
     const double want = kA * 2 * R * rate * tau * (1 - std::exp(-t / tau));
     INFO("t/tau " << t / tau);
-    CHECK(e.bonds[0].fv == Approx(want).epsilon(2e-3));
-    CHECK(e.bonds[0].fn == Approx(kA * 2 * R * rate * t).epsilon(2e-3)); // the elastic part unchanged
+    CHECK(e.bonds()[0].fv == Approx(want).epsilon(2e-3));
+    CHECK(e.bonds()[0].fn == Approx(kA * 2 * R * rate * t).epsilon(2e-3)); // the elastic part unchanged
   }
 }
 
@@ -83,7 +83,7 @@ TEST_CASE("effects change exactly their part of the model: grid bonds, aggregate
   SECTION("off: the scene as written") {
     CHECK(bt.get(a, a).rolling == 0);
     CHECK(bt.get(g, a).mu == Approx(0.4));
-    CHECK(base.engine.bonds.front().law.tau_v == 0);
+    CHECK(base.engine.bonds().front().law.tau_v == 0);
   }
   SECTION("rolling resistance on aggregate pairs only") {
     const auto s = setup("[effects]\nrolling_mu = 0.2\n");
@@ -107,23 +107,23 @@ TEST_CASE("effects change exactly their part of the model: grid bonds, aggregate
   SECTION("bond effects on every bond of the grid") {
     const auto s = setup("[effects]\nsoftening_lambda = 0.5\nsoftening_onset = 0.01\nbond_strength = 0.03\n"
                          "bond_viscosity = \"2 ms\"\nbond_prestrain = 0.001\n");
-    REQUIRE(s.engine.bonds.size() == base.engine.bonds.size());
-    for (size_t k = 0; k < s.engine.bonds.size(); ++k) {
-      const auto& l = s.engine.bonds[k].law;
-      const auto& l0 = base.engine.bonds[k].law;
-      const bool rib = s.engine.bonds[k].cls <= 2;
+    REQUIRE(s.engine.bonds().size() == base.engine.bonds().size());
+    for (size_t k = 0; k < s.engine.bonds().size(); ++k) {
+      const auto& l = s.engine.bonds()[k].law;
+      const auto& l0 = base.engine.bonds()[k].law;
+      const bool rib = s.engine.bonds()[k].cls <= 2;
       CHECK(l.l2 == (rib ? 0.5 : l0.l2));
       CHECK(l.eps1 == (rib ? 0.01 : l0.eps1));
       CHECK(l.sigma_c == Approx(0.03 * l0.emod));
       CHECK(l.tau_v == Approx(2e-3));
-      CHECK(s.engine.bonds[k].fn == Approx(0.001 * s.engine.bonds[k].kn * s.engine.bonds[k].area * s.engine.bonds[k].d0));
+      CHECK(s.engine.bonds()[k].fn == Approx(0.001 * s.engine.bonds()[k].kn * s.engine.bonds()[k].area * s.engine.bonds()[k].d0));
     }
   }
   SECTION("bond modulus scale (the calibration parameter)") {
     auto sc = parse_scene(head, "fx.toml");
     sc.set("grid.g.bond_emod_scale=1.25");
     const auto s = build_setup(sc);
-    CHECK(s.engine.bonds.front().law.emod == Approx(1.25 * base.engine.bonds.front().law.emod));
+    CHECK(s.engine.bonds().front().law.emod == Approx(1.25 * base.engine.bonds().front().law.emod));
   }
 }
 

@@ -141,7 +141,7 @@ TEST_CASE("a bonded lattice breaking on one and on three threads ends in the sam
   for (int k = 0; k < m * m * m; ++k)
     if (k % m + 1 < m) {
       const V4 d = a.p.pos[k + 1] - a.p.pos[k];
-      a.bonds.push_back(contact::make_bond(k, k + 1, a.p.pos[k].w, a.p.pos[k + 1].w, std::sqrt(dot(d, d)), law));
+      a.edit_bonds().push_back(contact::make_bond(k, k + 1, a.p.pos[k].w, a.p.pos[k + 1].w, std::sqrt(dot(d, d)), law));
     }
   Engine b = a;
   a.threads = 1;
@@ -150,9 +150,9 @@ TEST_CASE("a bonded lattice breaking on one and on three threads ends in the sam
     a.step();
     b.step();
   }
-  INFO("bonds broken " << a.bonds_broken << " of " << a.bonds.size());
+  INFO("bonds broken " << a.bonds_broken << " of " << a.bond_count());
   CHECK(a.bonds_broken > 10);
-  CHECK(a.bonds_broken < static_cast<int>(a.bonds.size()) / 2);
+  CHECK(a.bonds_broken < static_cast<int>(a.bond_count()) / 2);
   CHECK(a.bonds_broken == b.bonds_broken);
   CHECK(same_bits(a.p.pos, b.p.pos));
   CHECK(same_bits(a.p.vel, b.p.vel));

@@ -17,6 +17,7 @@ int add_grid(Engine& e, const Specimen& s, const GridPlacement& g) {
     }
     e.p.add({q[0] + g.offset.x, q[1] + g.offset.y, q[2] + g.offset.z, 0}, r, m, g.material, -1, f);
   }
+  auto& bonds = e.edit_bonds();
   for (size_t b = 0; b < s.bonds.size(); ++b) {
     const auto& bp = s.bond_params[static_cast<int>(s.bonds.cls[b])];
     contact::BondLaw law;
@@ -36,7 +37,7 @@ int add_grid(Engine& e, const Specimen& s, const GridPlacement& g) {
     auto bond = contact::make_bond(a, c, s.spheres.radius[s.bonds.pair[b][0]],
                                    s.spheres.radius[s.bonds.pair[b][1]], s.bonds.d0[b], law);
     bond.cls = static_cast<std::int8_t>(s.bonds.cls[b]);
-    e.bonds.push_back(bond);
+    bonds.push_back(bond);
   }
   return first;
 }

@@ -50,10 +50,12 @@ double softening(const BondLaw& law, double eps) {
   return softening(eps, law.eps1, law.eps2, law.l1, law.l2, law.l3);
 }
 
-void bond_batch_law(BondBatch& b, double dt) {
-  const int n = b.n;
+void bond_batch_law(BondBlock& c, BondBatch& b, double dt) {
+  const int n = c.n;
 #pragma omp simd
   for (int q = 0; q < n; ++q) {
+    const double rbar = c.rbar[q], area = kPi * rbar * rbar, inertia = kPi * rbar * rbar * rbar * rbar / 4,
+                 polar = 2 * inertia; // (make_bond's)
     // Kinematics: unit normal a->b, the contact point's distances from the centres, the
     // relative velocity of b's contact point, the relative rotation over the step.
     const double dist = std::sqrt(b.dx[q] * b.dx[q] + b.dy[q] * b.dy[q] + b.dz[q] * b.dz[q]);
@@ -68,30 +70,30 @@ void bond_batch_law(BondBatch& b, double dt) {
     const double vtx = vrx - vn * nx, vty = vry - vn * ny, vtz = vrz - vn * nz;
     const double thx = dt * (wbx - wax), thy = dt * (wby - way), thz = dt * (wbz - waz);
     // Tangent form: the modulus at the strain reached acts on this step's increment.
-    const double eps_mid = 0.5 * (b.last[q] + dist) / b.d0[q] - 1.0;
+    const double eps_mid = 0.5 * (c.last[q] + dist) / c.d0[q] - 1.0;
     const double lam = softening(eps_mid, b.eps1[q], b.eps2[q], b.l1[q], b.l2[q], b.l3[q]);
-    b.last[q] = dist;
-    const double inc = lam * b.kn[q] * b.area[q] * vn * dt;
-    const double fn = b.fn[q] + inc;
-    double fsx = b.fsx[q], fsy = b.fsy[q], fsz = b.fsz[q];
+    c.last[q] = dist;
+    const double inc = lam * c.kn[q] * area * vn * dt;
+    const double fn = c.fn[q] + inc;
+    double fsx = c.fsx[q], fsy = c.fsy[q], fsz = c.fsz[q];
     keep_in_plane(nx, ny, nz, fsx, fsy, fsz);
-    const double cs = b.ks[q] * b.area[q] * dt;
+    const double cs = c.ks[q] * area * dt;
     fsx = fsx - cs * vtx, fsy = fsy - cs * vty, fsz = fsz - cs * vtz;
     const double tw = thx * nx + thy * ny + thz * nz;
-    const double mt = b.mt[q] - b.ks[q] * b.polar[q] * tw;
-    double mbx = b.mbx[q], mby = b.mby[q], mbz = b.mbz[q];
+    const double mt = c.mt[q] - c.ks[q] * polar * tw;
+    double mbx = c.mbx[q], mby = c.mby[q], mbz = c.mbz[q];
     keep_in_plane(nx, ny, nz, mbx, mby, mbz);
-    const double cm = lam * b.kn[q] * b.inertia[q];
+    const double cm = lam * c.kn[q] * inertia;
     mbx = mbx - cm * (thx - tw * nx), mby = mby - cm * (thy - tw * ny), mbz = mbz - cm * (thz - tw * nz);
-    const double fv = b.viscous[q] != 0 ? (b.fv[q] + inc) * b.relax[q] : b.fv[q];
-    const double sigma = std::max(fn + fv, 0.0) / b.area[q] +
-                         std::sqrt(mbx * mbx + mby * mby + mbz * mbz) * b.rbar[q] / b.inertia[q];
-    const double tau = std::sqrt(fsx * fsx + fsy * fsy + fsz * fsz) / b.area[q] +
-                       std::abs(mt) * b.rbar[q] / b.polar[q];
+    const double fv = b.viscous[q] != 0 ? (c.fv[q] + inc) * b.relax[q] : c.fv[q];
+    const double sigma = std::max(fn + fv, 0.0) / area +
+                         std::sqrt(mbx * mbx + mby * mby + mbz * mbz) * rbar / inertia;
+    const double tau = std::sqrt(fsx * fsx + fsy * fsy + fsz * fsz) / area +
+                       std::abs(mt) * rbar / polar;
     const bool broke = sigma >= b.sigma_c[q] || tau >= b.tau_c[q];
     b.broke[q] = broke ? 1.0 : 0.0;
-    b.fn[q] = fn, b.mt[q] = mt, b.fv[q] = fv;
-    b.fsx[q] = fsx, b.fsy[q] = fsy, b.fsz[q] = fsz, b.mbx[q] = mbx, b.mby[q] = mby, b.mbz[q] = mbz;
+    c.fn[q] = fn, c.mt[q] = mt, c.fv[q] = fv;
+    c.fsx[q] = fsx, c.fsy[q] = fsy, c.fsz[q] = fsz, c.mbx[q] = mbx, c.mby[q] = mby, c.mbz[q] = mbz;
     // The bond's loads: force on b, moments on b and a.
     const double mx = mt * nx + mbx, my = mt * ny + mby, mz = mt * nz + mbz;
     const double sx = ny * fsz - nz * fsy, sy = nz * fsx - nx * fsz, sz = nx * fsy - ny * fsx;
@@ -99,14 +101,14 @@ void bond_batch_law(BondBatch& b, double dt) {
     double tbx = mx + (-cb) * sx, tby = my + (-cb) * sy, tbz = mz + (-cb) * sz;
     double tax = (-1.0) * mx + (-ca) * sx, tay = (-1.0) * my + (-ca) * sy, taz = (-1.0) * mz + (-ca) * sz;
     // The linear contact beside the bond, from the reference distance d0 (history cleared apart).
-    const double ov = b.d0[q] - dist;
+    const double ov = c.d0[q] - dist;
     const bool touch = ov > 0;
     const double im = b.im[q];
     const double meff = (im > 0 ? 1.0 : 0.0) / (im > 0 ? im : 1.0);
-    const double fc = normal_force(b.ckn[q], b.cgn[q], ov, vn, meff);
+    const double fc = normal_force(c.ckn[q], b.cgn[q], ov, vn, meff);
     const double spin = 0.5 * ((wax * nx + way * ny + waz * nz) + (wbx * nx + wby * ny + wbz * nz));
-    double cfx = b.cfx[q], cfy = b.cfy[q], cfz = b.cfz[q];
-    tangential_update(nx, ny, nz, vtx, vty, vtz, spin * dt, b.cks[q] * dt, b.cmu[q] * (fc > 0 ? fc : 0), cfx,
+    double cfx = c.cfx[q], cfy = c.cfy[q], cfz = c.cfz[q];
+    tangential_update(nx, ny, nz, vtx, vty, vtz, spin * dt, c.cks[q] * dt, b.cmu[q] * (fc > 0 ? fc : 0), cfx,
                       cfy, cfz);
     const double ux = ny * cfz - nz * cfy, uy = nz * cfx - nx * cfz, uz = nx * cfy - ny * cfx;
     fbx = touch ? fbx + (fc * nx + cfx) : fbx;
@@ -114,7 +116,7 @@ void bond_batch_law(BondBatch& b, double dt) {
     fbz = touch ? fbz + (fc * nz + cfz) : fbz;
     tbx = touch ? tbx + (-cb) * ux : tbx, tby = touch ? tby + (-cb) * uy : tby, tbz = touch ? tbz + (-cb) * uz : tbz;
     tax = touch ? tax + (-ca) * ux : tax, tay = touch ? tay + (-ca) * uy : tay, taz = touch ? taz + (-ca) * uz : taz;
-    b.cfx[q] = touch ? cfx : 0.0, b.cfy[q] = touch ? cfy : 0.0, b.cfz[q] = touch ? cfz : 0.0;
+    c.cfx[q] = touch ? cfx : 0.0, c.cfy[q] = touch ? cfy : 0.0, c.cfz[q] = touch ? cfz : 0.0;
     b.fbx[q] = fbx, b.fby[q] = fby, b.fbz[q] = fbz;
     b.tbx[q] = tbx, b.tby[q] = tby, b.tbz[q] = tbz, b.tax[q] = tax, b.tay[q] = tay, b.taz[q] = taz;
   }

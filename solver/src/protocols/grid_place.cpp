@@ -73,7 +73,7 @@ double clamp_stiffness(const Setup& st, size_t g, const std::vector<int>& clamp)
     in[static_cast<size_t>(c)] = 1;
   auto of = [&](int id) { return id >= first && id < first + static_cast<int>(n) && in[static_cast<size_t>(id - first)]; };
   double k = 0;
-  for (const auto& b : st.engine.bonds)
+  for (const auto& b : st.engine.bonds())
     if (!b.broken && of(b.a) != of(b.b))
       k += (b.kn + b.ks) * b.area;
   return k;

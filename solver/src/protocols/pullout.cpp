@@ -137,8 +137,8 @@ void build_pullout(Setup& st, const Scene& sc) {
         if (s.grids[g].first_id < 0)
           return;
         auto& [nb, broken, K] = *cache;
-        if (nb != static_cast<double>(s.engine.bonds.size()) || broken != s.engine.bonds_broken) {
-          nb = static_cast<double>(s.engine.bonds.size());
+        if (nb != static_cast<double>(s.engine.bond_count()) || broken != s.engine.bonds_broken) {
+          nb = static_cast<double>(s.engine.bond_count());
           broken = s.engine.bonds_broken;
           K = clamp_stiffness(s, g, clamp);
         }

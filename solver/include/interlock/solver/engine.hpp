@@ -13,7 +13,6 @@ struct Engine {
   Particles p;
   NeighborList nl;
   std::vector<Wall> walls;
-  std::vector<contact::Bond> bonds;
   std::vector<Clump> clumps;
   ContactTable table;
   V4 gravity{0, 0, -9.81, 0};
@@ -26,6 +25,14 @@ struct Engine {
   int bonds_broken = 0;
   ThreadBuffers buffers; // scratch of the threaded pair loop (not state)
 
+
+  // The bonds' records (spheres, class, constants, law, state). While the engine steps, the
+  // intact bonds' state lives in its bond blocks; bonds() writes it into the records first.
+  // edit_bonds() is for changing or adding records: the blocks are made again at the next step.
+  // The records' ids, constants and broken flags are always current.
+  const std::vector<contact::Bond>& bonds() const;
+  std::vector<contact::Bond>& edit_bonds();
+  size_t bond_count() const { return bonds_.size(); }
 
   void step();
   void rebuild();
@@ -43,16 +50,19 @@ struct Engine {
   void after_load() {
     refresh_bonded();
     clump_order_ = clump_memory_order(p, clumps);
-    if (!bonds.empty())
-      bond_index_.build(p, bonds);
+    blocks_valid_ = false;
+    records_stale_ = false;
   }
 
 private:
+  mutable std::vector<contact::Bond> bonds_;
+  BondBlocks blocks_;          // the intact bonds' state while stepping (made at the first step after an edit)
+  bool blocks_valid_ = false;
+  mutable bool records_stale_ = false; // the blocks hold newer state than the records
   std::unordered_set<std::uint64_t> bonded_; // intact bonds, by stable ids
   size_t bonds_seen_ = ~size_t{0};
   std::vector<std::int32_t> clump_order_; // clumps by their members' place in memory (any order is correct)
   ThreadRanges ranges_; // the step's sphere ranges, one per thread (rows balanced by entries)
-  BondIndex bond_index_; // each sphere's bonds (threaded bond loop; made at each rebuild)
   void refresh_bonded();
   void team_step(); // pairs, walls and integration in one team (no bonds)
   void move_dead_weight(Wall& w) const; // its velocity from its load and the spheres' push

@@ -31,7 +31,7 @@ struct ContactTable {
 // Scratch of the threaded loops, kept between steps: the bond loop's bond loads, the wall
 // loop's candidate loads.
 struct ThreadBuffers {
-  std::vector<V4> bond_load;               // per bond: force on b (w: 1 intact), torque on a, on b
+  std::vector<V4> bond_load;               // per bond position: force on b (w: 1 intact), torque on a, on b
   std::vector<std::vector<V4>> wall_load; // per wall, per candidate
 };
 
@@ -61,20 +61,32 @@ private:
   std::atomic<int> passes_{0};
 };
 
-// Each sphere's bonds, in bond order (entry 2k: the sphere is bond k's a, 2k + 1: its b), for
-// the threaded bond loop; made again when the bonds or the spheres' order change.
-struct BondIndex {
+// The intact bonds in blocks (contact::BondBlock), in bond order, while the engine steps: the
+// blocks hold the bonds' state between steps, the records (contact::Bond) are written from them
+// when read (Engine::bonds). Made from the records (build); the spheres' places after a re-sort
+// (place); the contact constants and the viscous factor again when the contact table or the step
+// change (bond_forces does). `index`: each sphere's bonds in bond order (entry 2g: the sphere is
+// a of the bond at position g = block * kBondBatch + slot, 2g + 1: its b), for the threaded loop.
+struct BondBlocks {
+  std::vector<contact::BondBlock> block;
+  contact::BondRows rows;
+  std::vector<std::int32_t> rec, id_a, id_b; // per position: the record, the spheres' stable ids
+  ContactTable table; // the contact constants' table and step
+  double dt = 0;
   std::vector<std::int32_t> start, entry;
-  size_t spheres = 0, bond_count = 0;
-  void build(const Particles& p, const std::vector<contact::Bond>& bonds);
+  void build(const Particles& p, const std::vector<contact::Bond>& bonds, const ContactTable& t, double dt);
+  void place(const Particles& p);
+  void constants(const Particles& p, const ContactTable& t, double dt);
+  void store(std::vector<contact::Bond>& bonds) const; // the state into the (intact) records
 };
 
 // Parallel bonds, and the linear contact acting beside each intact bond, measured from the
 // distance at formation (PFC's reference gap: an assembly is stress-free when bonded).
-// Returns how many bonds broke in this step. With threads (the ranges), the same loads bit for
-// bit as on one thread.
-int bond_forces(Particles& p, std::vector<contact::Bond>& bonds, const ContactTable& t, double dt,
-                const ThreadRanges& ranges, const BondIndex& index, ThreadBuffers& buffers);
+// A bond that breaks is marked in its record (`bonds`), its state cleared there; returns how
+// many broke in this step (the blocks are then to be made again). With threads (the ranges),
+// the same loads bit for bit as on one thread.
+int bond_forces(Particles& p, BondBlocks& blocks, std::vector<contact::Bond>& bonds, const ContactTable& t,
+                double dt, const ThreadRanges& ranges, ThreadBuffers& buffers);
 
 // Every contact as it stands (for frames): ids (sphere ids, or sphere id and wall index),
 // kind 0 sphere-sphere / 1 sphere-wall, contact point, normal (from the first to the second),

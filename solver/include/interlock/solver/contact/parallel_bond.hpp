@@ -8,6 +8,7 @@
 #include "interlock/solver/vec.hpp"
 
 #include <cstdint>
+#include <vector>
 
 namespace interlock::solver::contact {
 
@@ -45,39 +46,58 @@ Bond make_bond(std::int32_t a, std::int32_t b, double ra, double rb, double d0, 
 // Softening factor lambda(eps) of the normal modulus (tension only).
 double softening(const BondLaw& law, double eps);
 
-// A batch of intact bonds as arrays (the pair loop's layout, interactions: bond_forces): the
-// kinematics and the state in, the state and the loads out. The bond law runs over the arrays
-// without branches, so the compiler vectorises it.
+// Up to kBondBatch intact bonds as arrays (the pair loop's layout), kept between steps while the
+// engine steps (interactions: BondBlocks): the spheres' places in memory, the constants that
+// differ from bond to bond (the section's A, I, J follow from R_bar as in make_bond), the row of
+// the law they share (BondRows) and the state. The bond law runs over a block without branches,
+// so the compiler vectorises it.
 constexpr int kBondBatch = 32;
-struct BondBatch {
+struct BondBlock {
   int n = 0;
-  std::int32_t k[kBondBatch], i[kBondBatch], j[kBondBatch];
-  // In: centre distance vector a->b, radii, velocities and spins of a and b.
+  int one_row = -1; // the row of every bond in the block, or -1
+  std::int32_t i[kBondBatch], j[kBondBatch], row[kBondBatch];
+  alignas(64) double d0[kBondBatch], kn[kBondBatch], ks[kBondBatch], rbar[kBondBatch];
+  alignas(64) double ckn[kBondBatch], cks[kBondBatch]; // the linear contact's beside the bond
+  // State, in and out.
+  alignas(64) double last[kBondBatch], fn[kBondBatch], mt[kBondBatch], fv[kBondBatch];
+  alignas(64) double fsx[kBondBatch], fsy[kBondBatch], fsz[kBondBatch], mbx[kBondBatch], mby[kBondBatch],
+      mbz[kBondBatch], cfx[kBondBatch], cfy[kBondBatch], cfz[kBondBatch];
+};
+
+// What bonds share, one row per law and material pair: the softening table, the strengths, the
+// Maxwell arm (viscous 1 with one, relax its factor exp(-dt / tau_v) over the step), and the
+// damping and friction of the linear contact beside the bond.
+struct BondRows {
+  std::vector<double> eps1, eps2, l1, l2, l3, sigma_c, tau_c, tau_v, viscous, relax, cgn, cmu;
+  std::vector<int> mat_a, mat_b; // the row's material pair
+};
+
+// A block's step in and out (scratch): the kinematics and the rows' constants in, the loads out.
+struct BondBatch {
+  // In: centre distance vector a->b, radii, velocities and spins of a and b, 1/m_a + 1/m_b.
   alignas(64) double dx[kBondBatch], dy[kBondBatch], dz[kBondBatch], ra[kBondBatch], rb[kBondBatch];
   alignas(64) double vax[kBondBatch], vay[kBondBatch], vaz[kBondBatch], vbx[kBondBatch], vby[kBondBatch],
       vbz[kBondBatch];
   alignas(64) double wax[kBondBatch], way[kBondBatch], waz[kBondBatch], wbx[kBondBatch], wby[kBondBatch],
       wbz[kBondBatch];
-  // The bond's constants (with the law's table; viscous 1 with a Maxwell arm, relax its factor
-  // exp(-dt / tau_v) over the step) and the linear contact's beside it.
-  alignas(64) double d0[kBondBatch], kn[kBondBatch], ks[kBondBatch], area[kBondBatch], inertia[kBondBatch],
-      polar[kBondBatch], rbar[kBondBatch], eps1[kBondBatch], eps2[kBondBatch], l1[kBondBatch], l2[kBondBatch],
-      l3[kBondBatch], viscous[kBondBatch], relax[kBondBatch], sigma_c[kBondBatch], tau_c[kBondBatch];
-  alignas(64) double ckn[kBondBatch], cks[kBondBatch], cgn[kBondBatch], cmu[kBondBatch], im[kBondBatch];
-  // State, in and out.
-  alignas(64) double last[kBondBatch], fn[kBondBatch], mt[kBondBatch], fv[kBondBatch];
-  alignas(64) double fsx[kBondBatch], fsy[kBondBatch], fsz[kBondBatch], mbx[kBondBatch], mby[kBondBatch],
-      mbz[kBondBatch], cfx[kBondBatch], cfy[kBondBatch], cfz[kBondBatch];
+  alignas(64) double im[kBondBatch];
+  // The bonds' rows (BondRows), copied for the block; filled_row: the row they all hold (-1: mixed
+  // or not yet), so that a run of blocks of one row copies it once a step.
+  int filled_row = -1;
+  alignas(64) double eps1[kBondBatch], eps2[kBondBatch], l1[kBondBatch], l2[kBondBatch], l3[kBondBatch],
+      sigma_c[kBondBatch], tau_c[kBondBatch], viscous[kBondBatch], relax[kBondBatch], cgn[kBondBatch],
+      cmu[kBondBatch];
   // Out: broken (1) in this step, force on b (a gets its opposite), torques on b and a.
   alignas(64) double broke[kBondBatch];
   alignas(64) double fbx[kBondBatch], fby[kBondBatch], fbz[kBondBatch], tbx[kBondBatch], tby[kBondBatch],
       tbz[kBondBatch], tax[kBondBatch], tay[kBondBatch], taz[kBondBatch];
 };
 
-// One step of the bond law over the batch (PHYSICS.md "Linear parallel bond"): normal force,
-// shear force, twisting and bending moments carried into the new bond plane and incremented;
-// strengths checked (a broken bond gives no load and its state is cleared by the caller); the
-// linear contact acting beside the bond from the reference distance d0 when closer than d0.
-void bond_batch_law(BondBatch& b, double dt);
+// One step of the bond law over the block (PHYSICS.md "Linear parallel bond"), its kinematics in
+// b with the rows' constants: normal force, shear force, twisting and bending moments carried into the new bond plane and
+// incremented; strengths checked (a broken bond gives no load and its state is cleared by the
+// caller); the linear contact acting beside the bond from the reference distance d0 when closer
+// than d0.
+void bond_batch_law(BondBlock& c, BondBatch& b, double dt);
 
 } // namespace interlock::solver::contact
