@@ -5,6 +5,7 @@
 // takes a range of blocks and keeps their loads; then each thread adds to its own spheres their
 // bonds' loads in bond order (the index): the one-thread sums, bit for bit.
 #include "interlock/solver/interactions.hpp"
+#include "simd_columns.hpp"
 
 #include <algorithm>
 #include <array>
@@ -36,7 +37,29 @@ void gather(const Particles& P, const BondBlock& c, const contact::BondRows& L, 
       row(q, q + 1, c.row[q]);
     b.filled_row = -1;
   }
-  for (int q = 0; q < c.n; ++q) {
+  int q0 = 0;
+#if defined(__AVX2__)
+  // Four bonds at a time: the padded vectors turned into columns (the same subtractions as the
+  // one-bond code below, so the same numbers).
+  alignas(32) double spare[4];
+  for (; q0 + 4 <= c.n; q0 += 4) {
+    __m256d d[4], va[4], vb[4], wa[4], wb[4];
+    for (int u = 0; u < 4; ++u) {
+      const int i = c.i[q0 + u], j = c.j[q0 + u];
+      const __m256d pj = load(P.pos[j]);
+      d[u] = _mm256_blend_pd(_mm256_sub_pd(pj, load(P.pos[i])), pj, 0x8); // dx dy dz rb
+      va[u] = load(P.vel[i]), vb[u] = load(P.vel[j]), wa[u] = load(P.omega[i]), wb[u] = load(P.omega[j]);
+      b.ra[q0 + u] = P.pos[i].w;
+      b.im[q0 + u] = P.inv_mass_c[i] + P.inv_mass_c[j];
+    }
+    columns(d[0], d[1], d[2], d[3], b.dx + q0, b.dy + q0, b.dz + q0, b.rb + q0);
+    columns(va[0], va[1], va[2], va[3], b.vax + q0, b.vay + q0, b.vaz + q0, spare);
+    columns(vb[0], vb[1], vb[2], vb[3], b.vbx + q0, b.vby + q0, b.vbz + q0, spare);
+    columns(wa[0], wa[1], wa[2], wa[3], b.wax + q0, b.way + q0, b.waz + q0, spare);
+    columns(wb[0], wb[1], wb[2], wb[3], b.wbx + q0, b.wby + q0, b.wbz + q0, spare);
+  }
+#endif
+  for (int q = q0; q < c.n; ++q) {
     const int i = c.i[q], j = c.j[q];
     const V4 &pi = P.pos[i], &pj = P.pos[j], &vi = P.vel[i], &vj = P.vel[j], &wi = P.omega[i], &wj = P.omega[j];
     b.dx[q] = pj.x - pi.x, b.dy[q] = pj.y - pi.y, b.dz[q] = pj.z - pi.z, b.ra[q] = pi.w, b.rb[q] = pj.w;

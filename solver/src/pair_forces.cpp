@@ -7,6 +7,7 @@
 #include "interlock/solver/interactions.hpp"
 
 #include "interlock/solver/contact/rolling.hpp"
+#include "simd_columns.hpp"
 
 #include <algorithm>
 #include <atomic>
@@ -71,20 +72,6 @@ void batch_law(PairBatch& b, double dt) {
     b.tix[q] = -ai * mx, b.tiy[q] = -ai * my, b.tiz[q] = -ai * mz;
   }
 }
-
-#if defined(__AVX2__)
-// Four rows of four into four columns (or back: the transpose), stored at x, y, z and w.
-inline void columns(__m256d r0, __m256d r1, __m256d r2, __m256d r3, double* x, double* y, double* z,
-                    double* w) {
-  const __m256d t0 = _mm256_unpacklo_pd(r0, r1), t1 = _mm256_unpackhi_pd(r0, r1);
-  const __m256d t2 = _mm256_unpacklo_pd(r2, r3), t3 = _mm256_unpackhi_pd(r2, r3);
-  _mm256_storeu_pd(x, _mm256_permute2f128_pd(t0, t2, 0x20));
-  _mm256_storeu_pd(y, _mm256_permute2f128_pd(t1, t3, 0x20));
-  _mm256_storeu_pd(z, _mm256_permute2f128_pd(t0, t2, 0x31));
-  _mm256_storeu_pd(w, _mm256_permute2f128_pd(t1, t3, 0x31));
-}
-inline __m256d load(const V4& v) { return _mm256_load_pd(&v.x); }
-#endif
 
 // The batch's pairs' states into its arrays: the kinematics four pairs at a time where the
 // machine has AVX2 (the padded vectors turned into columns; the same subtractions as the
