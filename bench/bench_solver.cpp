@@ -199,7 +199,8 @@ int main(int argc, char** argv) {
       e.threads = threads;
       for (int s = 0; s < 500; ++s)
         e.step();
-      kb = static_cast<double>(rss_kb() - before) * 1024.0 / e.p.size();
+      // (the first run's growth: later runs reuse the memory the earlier ones freed)
+      kb = std::max(kb, static_cast<double>(rss_kb() - before) * 1024.0 / e.p.size());
       const int b0 = e.nl.builds;
       const auto t0 = std::chrono::steady_clock::now();
       for (long s = 0; s < steps; ++s)
