@@ -3,7 +3,7 @@
 // gathers only the spheres' kinematics into a batch, runs the bond law over the block
 // (contact::bond_batch_law, vectorised) and adds the loads in bond order. With threads, each
 // takes a range of blocks and keeps their loads; then each thread adds to its own spheres their
-// bonds' loads in bond order (the index): the one-thread sums, bit for bit.
+// bonds' loads in bond order (BondBlocks::start/entry): the one-thread sums, bit for bit.
 #include "interlock/solver/interactions.hpp"
 #include "simd_columns.hpp"
 

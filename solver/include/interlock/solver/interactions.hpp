@@ -65,7 +65,7 @@ private:
 // blocks hold the bonds' state between steps, the records (contact::Bond) are written from them
 // when read (Engine::bonds). Made from the records (build); the spheres' places after a re-sort
 // (place); the contact constants and the viscous factor again when the contact table or the step
-// change (bond_forces does). `index`: each sphere's bonds in bond order (entry 2g: the sphere is
+// change (bond_forces does). start/entry: each sphere's bonds in bond order (entry 2g: the sphere is
 // a of the bond at position g = block * kBondBatch + slot, 2g + 1: its b), for the threaded loop.
 struct BondBlocks {
   std::vector<contact::BondBlock> block;
