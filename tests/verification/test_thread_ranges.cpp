@@ -130,19 +130,29 @@ TEST_CASE("a pile stepped on one and on three threads ends in the same state bit
   CHECK(same_bits(a.p.omega, b.p.omega));
 }
 
-TEST_CASE("a bonded lattice breaking on one and on three threads ends in the same state bit for bit",
-          "[verification][solver]") {
-  // Each sphere bonded to its lattice neighbours along z (weak bonds: the throw breaks a part).
+// The lattice with each sphere bonded to its neighbours along z (weak bonds: the throw breaks a
+// part); with `two_laws`, every third bond softens in tension (another row of the bond blocks).
+Engine bonded_lattice(bool two_laws) {
   Engine a = lattice();
   contact::BondLaw law;
   law.emod = 1e6;
   law.sigma_c = law.tau_c = 6e4;
+  contact::BondLaw soft = law;
+  soft.l2 = 0.5, soft.l3 = 0.2;
   const int m = 16;
+  auto& bonds = a.edit_bonds();
   for (int k = 0; k < m * m * m; ++k)
     if (k % m + 1 < m) {
       const V4 d = a.p.pos[k + 1] - a.p.pos[k];
-      a.edit_bonds().push_back(contact::make_bond(k, k + 1, a.p.pos[k].w, a.p.pos[k + 1].w, std::sqrt(dot(d, d)), law));
+      const auto& l = two_laws && bonds.size() % 3 == 0 ? soft : law;
+      bonds.push_back(contact::make_bond(k, k + 1, a.p.pos[k].w, a.p.pos[k + 1].w, std::sqrt(dot(d, d)), l));
     }
+  return a;
+}
+
+TEST_CASE("a bonded lattice breaking on one and on three threads ends in the same state bit for bit",
+          "[verification][solver]") {
+  Engine a = bonded_lattice(false);
   Engine b = a;
   a.threads = 1;
   b.threads = 3;
@@ -157,4 +167,38 @@ TEST_CASE("a bonded lattice breaking on one and on three threads ends in the sam
   CHECK(same_bits(a.p.pos, b.p.pos));
   CHECK(same_bits(a.p.vel, b.p.vel));
   CHECK(same_bits(a.p.omega, b.p.omega));
+}
+
+TEST_CASE("the bond blocks change nothing: made again from the records at every step, the same state bit for bit",
+          "[verification][solver]") {
+  // The engine keeps the bonds' state in blocks between steps and writes the records when they
+  // are read; b writes and remakes them at every step (edit_bonds), so a field that the blocks
+  // did not carry to the records or back would part the runs.
+  Engine a = bonded_lattice(true);
+  Engine b = a;
+  for (int s = 0; s < 600; ++s) {
+    a.step();
+    b.step();
+    b.edit_bonds();
+  }
+  INFO("bonds broken " << a.bonds_broken << " of " << a.bond_count());
+  CHECK(a.bonds_broken > 10);
+  CHECK(a.bonds_broken == b.bonds_broken);
+  CHECK(same_bits(a.p.pos, b.p.pos));
+  CHECK(same_bits(a.p.vel, b.p.vel));
+  CHECK(same_bits(a.p.omega, b.p.omega));
+  const auto &ra = a.bonds(), &rb = b.bonds();
+  REQUIRE(ra.size() == rb.size());
+  int differ = 0, loaded = 0;
+  for (size_t k = 0; k < ra.size(); ++k) {
+    const auto &x = ra[k], &y = rb[k];
+    const double u[] = {x.fn, x.mt, x.fv, x.last_distance, x.fs.x, x.fs.y, x.fs.z, x.mb.x, x.mb.y, x.mb.z,
+                        x.contact_fs.x, x.contact_fs.y, x.contact_fs.z};
+    const double v[] = {y.fn, y.mt, y.fv, y.last_distance, y.fs.x, y.fs.y, y.fs.z, y.mb.x, y.mb.y, y.mb.z,
+                        y.contact_fs.x, y.contact_fs.y, y.contact_fs.z};
+    differ += x.broken != y.broken || std::memcmp(u, v, sizeof u) != 0;
+    loaded += !x.broken && x.fn != 0 && x.last_distance != x.d0;
+  }
+  CHECK(differ == 0);
+  CHECK(loaded > 100); // the records carry the steps' state, not their state at formation
 }
