@@ -153,8 +153,7 @@ void Engine::step() {
   } else {
     pair_forces(p, nl, table, dt, ranges_); // sets the loads; bonds and walls add theirs
     if (!bonds_.empty()) {
-      if (!blocks_valid_) {
-        bonds(); // (records current before the blocks are made from them)
+      if (!blocks_valid_) { // (the records are current then: edit_bonds and after_load leave them so)
         blocks_.build(p, bonds_, table, dt);
         blocks_valid_ = true;
       }

@@ -1,8 +1,6 @@
 #include "interlock/solver/integrate.hpp"
 
-#if defined(__AVX2__)
-#include <immintrin.h>
-#endif
+#include "simd_columns.hpp"
 
 namespace interlock::solver {
 namespace {
@@ -12,9 +10,8 @@ inline double damp(double f, double v, double alpha) {
 }
 
 #if defined(__AVX2__)
-inline __m256d ld(const V4& a) { return _mm256_load_pd(&a.x); }
 // x, y, z of u into a, its w left.
-inline void keep_w(V4& a, __m256d u) { _mm256_store_pd(&a.x, _mm256_blend_pd(u, ld(a), 0x8)); }
+inline void keep_w(V4& a, __m256d u) { _mm256_store_pd(&a.x, _mm256_blend_pd(u, load(a), 0x8)); }
 // damp() on each slot: |f| as f >= 0 ? f : -f, sign(v) as 1, -1 or +0, f - (alpha |f|) sign(v).
 inline __m256d damp4(__m256d f, __m256d v, __m256d alpha) {
   const __m256d zero = _mm256_setzero_pd(), one = _mm256_set1_pd(1.0);
@@ -43,9 +40,10 @@ inline void integrate_one(Particles& p, int i, const V4& g, double dt, double al
   // x, y, z in one vector (the w slots, radius and inverse mass or inertia, kept): the same
   // operations as the components below, without their sign branches.
   const __m256d dt4 = _mm256_set1_pd(dt);
-  __m256d f = _mm256_add_pd(_mm256_add_pd(ld(p.force[i]), ld(p.fext[i])), _mm256_mul_pd(_mm256_set1_pd(m), ld(g)));
-  __m256d t = ld(p.torque[i]);
-  __m256d vv = ld(v), ww = ld(p.omega[i]);
+  __m256d f =
+      _mm256_add_pd(_mm256_add_pd(load(p.force[i]), load(p.fext[i])), _mm256_mul_pd(_mm256_set1_pd(m), load(g)));
+  __m256d t = load(p.torque[i]);
+  __m256d vv = load(v), ww = load(p.omega[i]);
   if (alpha > 0) {
     const __m256d a4 = _mm256_set1_pd(alpha);
     f = damp4(f, vv, a4), t = damp4(t, ww, a4);
@@ -53,9 +51,9 @@ inline void integrate_one(Particles& p, int i, const V4& g, double dt, double al
   vv = _mm256_add_pd(vv, _mm256_mul_pd(_mm256_mul_pd(dt4, f), _mm256_set1_pd(v.w)));
   ww = _mm256_add_pd(ww, _mm256_mul_pd(_mm256_mul_pd(dt4, t), _mm256_set1_pd(p.omega[i].w)));
   keep_w(v, vv);
-  keep_w(p.pos[i], _mm256_add_pd(ld(p.pos[i]), _mm256_mul_pd(dt4, vv)));
+  keep_w(p.pos[i], _mm256_add_pd(load(p.pos[i]), _mm256_mul_pd(dt4, vv)));
   keep_w(p.omega[i], ww);
-  keep_w(p.rot[i], _mm256_add_pd(ld(p.rot[i]), _mm256_mul_pd(dt4, ww)));
+  keep_w(p.rot[i], _mm256_add_pd(load(p.rot[i]), _mm256_mul_pd(dt4, ww)));
 #else
   double fx = p.force[i].x + p.fext[i].x + m * g.x, fy = p.force[i].y + p.fext[i].y + m * g.y,
          fz = p.force[i].z + p.fext[i].z + m * g.z;

@@ -1,6 +1,6 @@
 #pragma once
-// AVX2 helpers of the batched loops (pair_forces.cpp, bond_forces.cpp): padded vectors loaded
-// whole and four of them turned into columns.
+// AVX2 helpers of the batched loops and the integration (pair_forces, bond_forces, integrate):
+// padded vectors loaded whole, and four of them turned into columns.
 #include "interlock/solver/vec.hpp"
 
 #if defined(__AVX2__)
