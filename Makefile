@@ -71,6 +71,10 @@ TRI_APERTURES_paper = 8x6
 BALLAST_GRIDS ?= seed003-triangular75 seed003-square65
 BALLAST_SEEDS ?= 1 2 3
 BALLAST_THREADS ?= auto
+# The pull's rate and distance (empty: the scene's 5 mm/s over 20 mm). The quasi-static runs of
+# the rate check take e.g. BALLAST_RATE=0.625mm BALLAST_PULL=15mm (docs/validation.md).
+BALLAST_RATE  ?=
+BALLAST_PULL  ?=
 BALLAST_SIZE_small = examples/07-pullout-ballast/scene.toml
 BALLAST_SIZE_paper = examples/07-pullout-ballast/scene.toml --set protocol.length=600mm --set protocol.width=400mm \
   --set protocol.height=400mm --set protocol.pull_distance=50mm
@@ -237,8 +241,8 @@ $(OUT)/pullout-ballast/%/report.csv: $(OUT)/pullout-ballast/clumps.h5
 	  -o $(OUT)/pullout-ballast/$*/grid.h5 --png $(OUT)/pullout-ballast/$*/grid.png -q
 	$(BUILD)/solver/solver $(BALLAST_SIZE_$(SIZE)) -o $(OUT)/pullout-ballast/$*/run.h5 -q --threads $(BALLAST_THREADS) \
 	  --set grid.g.file=$(OUT)/pullout-ballast/$*/grid.h5 --set protocol.library=$(OUT)/pullout-ballast/clumps.h5 \
-	  --set protocol.seed=$(SEED) \
-	  --vtk $(OUT)/pullout-ballast/$*/vtk
+	  --set protocol.seed=$(SEED) $(if $(BALLAST_RATE),--set protocol.pull_rate=$(BALLAST_RATE)) \
+	  $(if $(BALLAST_PULL),--set protocol.pull_distance=$(BALLAST_PULL)) --vtk $(OUT)/pullout-ballast/$*/vtk
 	$(BUILD)/postproc/postproc curves $(OUT)/pullout-ballast/$*/run.h5 --stage pull --x pullout.displacement \
 	  --y pullout.force_per_m -o $(OUT)/pullout-ballast/$* -q
 	$(BUILD)/postproc/postproc report $(OUT)/pullout-ballast/$*/run.h5 -o $(OUT)/pullout-ballast/$* -q
