@@ -152,6 +152,18 @@ pull_mass_scaling = 2e3
   return path.string();
 }
 
+// The times of the first and the last logged row of stage `index`.
+std::pair<double, double> stage_span(const std::string& run, int index) {
+  const auto stage = column(run, "stage [-]"), t = column(run, "time [s]");
+  double t0 = -1, t1 = -1;
+  for (size_t k = 0; k < stage.size(); ++k)
+    if (stage[k] == index) {
+      t0 = t0 < 0 ? t[k] : t0;
+      t1 = t[k];
+    }
+  return {t0, t1};
+}
+
 } // namespace
 
 TEST_CASE("a preparation that cannot reach its density ends in one line and leaves no partial file", "[protocol][errors]") {
@@ -187,13 +199,7 @@ TEST_CASE("a compaction plate still on its way at the stage's time goes on down 
   CHECK(report_value(out, "lower.compact.dry_density [kg/m3]") == Approx(1250).epsilon(0.01));
   // It took longer than the stage's own time (0.35 s at the real density, x10 with the density
   // scaling of 100), and no longer than it needed: the lid stops at its level.
-  const auto stage = column(out, "stage [-]"), t = column(out, "time [s]");
-  double t0 = -1, t1 = -1;
-  for (size_t k = 0; k < stage.size(); ++k)
-    if (stage[k] == 1) {
-      t0 = t0 < 0 ? t[k] : t0;
-      t1 = t[k];
-    }
+  const auto [t0, t1] = stage_span(out, 1);
   CHECK(t1 - t0 > 3.5);
   CHECK(t1 - t0 < 10);
 }
@@ -329,6 +335,27 @@ TEST_CASE("pullout, reduced, under a surcharge plate: the dead weight carries it
   CHECK(mean / n == Approx(25e3).epsilon(0.02)); // the logged rows, 5 ms apart
   const auto f = column(out, "pullout.force [N]");
   CHECK(std::isfinite(f.back()));
+  CHECK(report_value(out, "pullout.peak_force [N]") > 0);
+}
+
+TEST_CASE("pullout: grid_release = load gives the grid its pull mass for the normal load, which lasts normal_load_time",
+          "[protocol]") {
+  // The grid (mass scaling 2e4 in the preparation) takes pull_mass_scaling 2e3 when the normal
+  // load begins, so the specimen settles under its load around the grid it is pulled with; the
+  // time step is set again there (the lighter grid's) and not at the pull.
+  const auto grid = preset_grid("seed000-biaxial65", "pull_grid_rel.h5", "1", "2", {{"clamp-length", "30"}, {"trim-transverse", "back"}});
+  const auto lib = ball_library();
+  const auto out = (cli_dir() / "pull_rel.h5").string();
+  const Run r = solver(pullout_scene("pull_rel.toml", grid, lib, "plate = \"weight\"\ngrid_release = \"load\"\n") + " -q -o " + out +
+                       " --set protocol.normal_load_time=0.4s --set protocol.pull_distance=0.3mm");
+  INFO(r.err);
+  REQUIRE(r.code == 0);
+  const auto names = interlock::H5File::open(out).attr_text("/report", "names");
+  CHECK_THAT(names, Contains("normal.load.dt [s]"));
+  CHECK_THAT(names, !Contains("pull.dt [s]"));
+  CHECK(report_value(out, "normal.load.dt [s]") < 0.9 * report_value(out, "walls.removed.dt [s]"));
+  const auto [t0, t1] = stage_span(out, 5);
+  CHECK(t1 - t0 == Approx(0.4).margin(0.011)); // rows 5 ms apart (the default would be 3.5 s)
   CHECK(report_value(out, "pullout.peak_force [N]") > 0);
 }
 

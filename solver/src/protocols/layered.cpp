@@ -28,6 +28,9 @@ void declare_normal_load(ParamSet& p, const char* stress_default, const char* st
   p.real("servo_max_speed", "0.05", Dim::None, "", 0, inf, true, "top plate servo speed limit, m/s");
   p.real("stress_tolerance", "0.03", Dim::None, "", 0, 1, true,
          "the loading stage ends when the plate stress is within this fraction of the target");
+  p.real("normal_load_time", "0", Dim::Time, "s", 0, inf, false,
+         "the loading stage's longest duration in simulated time (0: the preparation's deposit_time + "
+         "settle_time, scaled like them); a dead weight on a loose specimen settles for longer");
 }
 
 NormalLoad read_normal_load(const ParamSet& p) {
@@ -38,13 +41,14 @@ NormalLoad read_normal_load(const ParamSet& p) {
   n.max_speed = p.get_real("servo_max_speed");
   n.weight = p.get_text("plate") == "weight";
   n.mass = p.get_real("plate_mass");
+  n.max_time = p.get_real("normal_load_time");
   return n;
 }
 
 Stage normal_load(const NormalLoad& n, const SpecimenKeys& k) {
   Stage s;
   s.name = "normal.load";
-  s.max_duration = k.settle_time + k.deposit_time;
+  s.max_duration = n.max_time > 0 ? n.max_time : k.settle_time + k.deposit_time;
   s.min_duration = 0.02;
   s.enter = [=](Setup& st) {
     Wall& w = st.engine.walls[n.plate];

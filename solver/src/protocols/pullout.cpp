@@ -53,6 +53,10 @@ void declare_pullout(ParamSet& p) {
   p.real("pull_mass_scaling", "0", Dim::None, "", 0, kInf, false,
          "the grid material's mass scaling during the pull (0: keep the scene's); a heavy grid "
          "speeds up the preparation, a light one keeps the pull free of its inertia");
+  p.choice("grid_release", "pull", {"pull", "load"},
+           "when the grid takes pull_mass_scaling: at the pull, or at the normal load, so that the "
+           "specimen settles under its load around the grid as it will be pulled (a heavy grid "
+           "holds the ballast above it up for as long as it stays heavy)");
 }
 
 void build_pullout(Setup& st, const Scene& sc) {
@@ -121,6 +125,25 @@ void build_pullout(Setup& st, const Scene& sc) {
   nl.area = A;
   nl.volume = [A](double z) { return A * z; };
   st.stages.push_back(prep::normal_load(nl, k));
+  const double pull_ms = p.get_real("pull_mass_scaling");
+  const int gm = st.material_id(gr.material, where);
+  // The grid takes its pull mass once (a stage's enter runs once, also across a resume).
+  auto release = [=](Setup& s, const char* stage) {
+    if (pull_ms > 0) {
+      s.set_mass_scaling(gm, pull_ms);
+      s.retime(stage);
+    }
+  };
+  const bool at_load = p.get_text("grid_release") == "load";
+  if (at_load) {
+    auto& load = st.stages.back();
+    auto inner = load.enter;
+    load.enter = [=](Setup& s) {
+      release(s, "normal.load");
+      if (inner)
+        inner(s);
+    };
+  }
 
   if (p.get_text("clamp") == "slack")
     for (auto& stage : st.stages) { // the preparation and the normal load
@@ -154,18 +177,14 @@ void build_pullout(Setup& st, const Scene& sc) {
   auto clamp_disp = [=](const Setup& s) {
     return -clamp_displacement(s, g, clamp).x + report_get(s.report, "pull.clamp_x0 [m]", 0.0);
   };
-  const double pull_ms = p.get_real("pull_mass_scaling");
-  const int gm = st.material_id(gr.material, where);
   Stage s7;
   s7.name = "pull";
   s7.enter = [=](Setup& s) {
     set_clamp_velocity(s, g, clamp, {});
     report_set(s.report, "pull.clamp_x0 [m]", clamp_displacement(s, g, clamp).x);
     report_set(s.report, "pull.initial_force [N]", clamp_f(s));
-    if (pull_ms > 0) {
-      s.set_mass_scaling(gm, pull_ms);
-      s.retime("pull");
-    }
+    if (!at_load)
+      release(s, "pull");
   };
   s7.max_duration = t_ramp + (dist - std::min(ramp, dist)) / v;
   s7.control = [=](Setup& s, double t) {

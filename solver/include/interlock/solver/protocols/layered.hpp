@@ -50,6 +50,7 @@ struct NormalLoad {
   double area = 0, stress = 0, tolerance = 0.03, gain = 0, max_speed = 0;
   bool weight = false;
   double mass = 0;
+  double max_time = 0; // the stage's longest duration (0: the preparation's)
   std::function<double(double)> volume;
 };
 Stage normal_load(const NormalLoad& n, const SpecimenKeys& k);
