@@ -39,11 +39,18 @@ std::string preparation_identity(const Setup& st, const Scene& sc, int saved_aft
   id += "protocol = " + sc.protocol + "\n";
   if (!sc.protocol.empty()) {
     const Protocol& pr = find_protocol(sc.protocol, sc.path);
-    int from = static_cast<int>(st.stages.size());
-    for (size_t k = 0; k < st.stages.size(); ++k)
-      if (st.stages[k].name == pr.test_from)
-        from = static_cast<int>(k);
-    id += lines("protocol.", sc.protocol_params, saved_after < from ? words(pr.test_keys) : std::vector<std::string>{});
+    auto index = [&](const std::string& name) {
+      for (size_t k = 0; k < st.stages.size(); ++k)
+        if (st.stages[k].name == name)
+          return static_cast<int>(k);
+      return static_cast<int>(st.stages.size());
+    };
+    std::vector<std::string> free; // keys that have not acted yet in the saved run
+    if (saved_after < index(pr.test_from))
+      free = words(pr.test_keys);
+    else if (saved_after < index(pr.motion_from))
+      free = words(pr.motion_keys);
+    id += lines("protocol.", sc.protocol_params, free);
   }
   id += lines("run.", sc.run,
               {"duration", "threads", "frame_interval", "series_interval", "checkpoint_interval", "save_state",

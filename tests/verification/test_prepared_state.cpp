@@ -72,10 +72,17 @@ TEST_CASE("prepared state: sheared from the saved specimen, the run ends bit for
     r = run("state_bad.h5", from("load.state") + " --set protocol.normal_stress=40kPa");
     CHECK(r.code != 0);
     CHECK_THAT(r.err, Contains("normal_stress"));
-    r = run("state_bad.h5", from("load.state") + " --set protocol.shear_distance=1mm");
+    r = run("state_bad.h5", from("load.state") + " --set protocol.dry_density=1200");
     CHECK(r.code != 0);
-    CHECK_THAT(r.err, Contains("shear_distance"));
+    CHECK_THAT(r.err, Contains("dry_density"));
     CHECK_FALSE(fs::exists(path("state_bad.h5")));
+    // The shear's own keys have not acted after the normal load: they may differ, and act.
+    r = run("state_short.h5", from("load.state") + " --set protocol.shear_distance=1mm");
+    INFO(r.err);
+    REQUIRE(r.code == 0);
+    const auto d = column(path("state_short.h5"), "shear.displacement [m]");
+    CHECK(d.back() == Approx(1e-3).epsilon(0.05));
+    CHECK(d.back() < 0.75 * column(path("state_whole.h5"), "shear.displacement [m]").back());
   }
 }
 

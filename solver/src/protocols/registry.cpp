@@ -10,6 +10,8 @@ constexpr const char* kPulloutTestKeys =
     "normal_stress plate plate_mass servo_gain servo_max_speed stress_tolerance normal_load_time pull_rate ramp pull_distance pull_mass_scaling grid_release";
 constexpr const char* kShearTestKeys =
     "normal_stress plate plate_mass servo_gain servo_max_speed stress_tolerance normal_load_time shear_rate ramp shear_distance peak_window shear_frames";
+constexpr const char* kPullKeys = "pull_rate ramp pull_distance";
+constexpr const char* kShearKeys = "shear_rate ramp shear_distance peak_window shear_frames";
 } // namespace
 
 const std::vector<Protocol>& protocols() {
@@ -25,11 +27,11 @@ const std::vector<Protocol>& protocols() {
       {"pullout", declare_pullout,
        "pullout box with a front slot, servo normal stress on top, clamp pulled outside the box at a "
        "ramped then constant rate (seeds 000, 002, 003)",
-       build_pullout, kPulloutTestKeys, "normal.load"},
+       build_pullout, kPulloutTestKeys, "normal.load", kPullKeys, "pull"},
       {"direct-shear", declare_direct_shear,
        "direct shear box, aggregate alone or a grid-aggregate interface: upper box fixed over a longer "
        "lower box moved at a ramped then constant rate, servo normal stress on top (seed 001)",
-       build_direct_shear, kShearTestKeys, "normal.load"},
+       build_direct_shear, kShearTestKeys, "normal.load", kShearKeys, "shear"},
       {"triaxial", declare_triaxial,
        "repeated-load triaxial: a cylinder in a radial-only segmented membrane at the confining stress, a "
        "haversine deviator on the top platen, permanent settlement per cycle, grid or none (seed 004)",
