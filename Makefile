@@ -75,6 +75,9 @@ BALLAST_THREADS ?= auto
 # the rate check take e.g. BALLAST_RATE=0.625mm BALLAST_PULL=15mm (docs/validation.md).
 BALLAST_RATE  ?=
 BALLAST_PULL  ?=
+# BALLAST_SETTLE=20s: the grid takes its pull mass at the normal load, which then lasts up to
+# that long (ends on its criterion), so the pull starts from a settled specimen (minutes more).
+BALLAST_SETTLE ?=
 BALLAST_SIZE_small = examples/07-pullout-ballast/scene.toml
 BALLAST_SIZE_paper = examples/07-pullout-ballast/scene.toml --set protocol.length=600mm --set protocol.width=400mm \
   --set protocol.height=400mm --set protocol.pull_distance=50mm
@@ -242,7 +245,8 @@ $(OUT)/pullout-ballast/%/report.csv: $(OUT)/pullout-ballast/clumps.h5
 	$(BUILD)/solver/solver $(BALLAST_SIZE_$(SIZE)) -o $(OUT)/pullout-ballast/$*/run.h5 -q --threads $(BALLAST_THREADS) \
 	  --set grid.g.file=$(OUT)/pullout-ballast/$*/grid.h5 --set protocol.library=$(OUT)/pullout-ballast/clumps.h5 \
 	  --set protocol.seed=$(SEED) $(if $(BALLAST_RATE),--set protocol.pull_rate=$(BALLAST_RATE)) \
-	  $(if $(BALLAST_PULL),--set protocol.pull_distance=$(BALLAST_PULL)) --vtk $(OUT)/pullout-ballast/$*/vtk
+	  $(if $(BALLAST_PULL),--set protocol.pull_distance=$(BALLAST_PULL)) \
+	  $(if $(BALLAST_SETTLE),--set protocol.grid_release=load --set protocol.normal_load_time=$(BALLAST_SETTLE)) --vtk $(OUT)/pullout-ballast/$*/vtk
 	$(BUILD)/postproc/postproc curves $(OUT)/pullout-ballast/$*/run.h5 --stage pull --x pullout.displacement \
 	  --y pullout.force_per_m -o $(OUT)/pullout-ballast/$* -q
 	$(BUILD)/postproc/postproc report $(OUT)/pullout-ballast/$*/run.h5 -o $(OUT)/pullout-ballast/$* -q
