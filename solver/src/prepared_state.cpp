@@ -48,8 +48,9 @@ std::string preparation_identity(const Setup& st, const Scene& sc, int saved_aft
     std::vector<std::string> free; // keys that have not acted yet in the saved run
     if (saved_after < index(pr.test_from))
       free = words(pr.test_keys);
-    else if (saved_after < index(pr.motion_from))
-      free = words(pr.motion_keys);
+    if (saved_after < index(pr.motion_from))
+      for (auto& w : words(pr.motion_keys))
+        free.push_back(std::move(w));
     id += lines("protocol.", sc.protocol_params, free);
   }
   id += lines("run.", sc.run,

@@ -5,11 +5,11 @@
 namespace interlock::solver {
 
 namespace {
-// The normal load (prep::declare_normal_load) and the loading that follows it.
+// The normal load (prep::declare_normal_load) and the pull or shear that follows it.
 constexpr const char* kPulloutTestKeys =
-    "normal_stress plate plate_mass servo_gain servo_max_speed stress_tolerance normal_load_time pull_rate ramp pull_distance pull_mass_scaling grid_release";
+    "normal_stress plate plate_mass servo_gain servo_max_speed stress_tolerance normal_load_time pull_mass_scaling grid_release";
 constexpr const char* kShearTestKeys =
-    "normal_stress plate plate_mass servo_gain servo_max_speed stress_tolerance normal_load_time shear_rate ramp shear_distance peak_window shear_frames";
+    "normal_stress plate plate_mass servo_gain servo_max_speed stress_tolerance normal_load_time";
 constexpr const char* kPullKeys = "pull_rate ramp pull_distance";
 constexpr const char* kShearKeys = "shear_rate ramp shear_distance peak_window shear_frames";
 } // namespace

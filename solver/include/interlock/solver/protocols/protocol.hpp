@@ -22,8 +22,9 @@ struct Protocol {
   // no other key.
   const char* test_keys = "";
   const char* test_from = "";
-  // Of those, the keys that act only from the later stage `motion_from` on (the pull's or the
-  // shear's rate and distance): they may differ also from a state saved after the normal load.
+  // And the keys that act only from the later stage `motion_from` on (the pull's or the shear's
+  // rate and distance): they may differ from a state saved before that stage (also after the
+  // normal load).
   const char* motion_keys = "";
   const char* motion_from = "";
 };
