@@ -338,6 +338,47 @@ TEST_CASE("pullout, reduced, under a surcharge plate: the dead weight carries it
   CHECK(report_value(out, "pullout.peak_force [N]") > 0);
 }
 
+TEST_CASE("pullout: with plate_rest_speed the dead weight's loading ends only once the plate has come to rest",
+          "[protocol]") {
+  // The stress on average and the unbalanced force ratio can be met while the specimen still
+  // settles under the plate; plate_rest_speed makes the stage wait for a whole window in which the
+  // plate went down slower than that. ubf = 1 lets the ratio pass early (this small specimen's
+  // ratio hovers near 1), so without the rest the stage would end at the first logged row on
+  // target with the ratio below 1, the plate still going down faster than v_rest.
+  const auto grid = preset_grid("seed000-biaxial65", "pull_grid_rest.h5", "1", "2", {{"clamp-length", "30"}, {"trim-transverse", "back"}});
+  const auto lib = ball_library();
+  const auto out = (cli_dir() / "pull_rest.h5").string();
+  constexpr double v_rest = 0.5e-3, window = 0.05; // m/s, s
+  const Run r = solver(pullout_scene("pull_rest.toml", grid, lib, "plate = \"weight\"\n") + " -q -o " + out +
+                       " --set protocol.ubf=1 --set protocol.plate_rest_speed=0.5mm --set protocol.plate_rest_window=0.05s"
+                       " --set protocol.pull_distance=0.3mm");
+  INFO(r.err);
+  REQUIRE(r.code == 0);
+  const double v = report_value(out, "normal.load.settling_speed [m/s]");
+  CHECK(std::abs(v) < v_rest);
+  const auto [t0, t1] = stage_span(out, 5);
+  CHECK(t1 - t0 < 3.49); // it ended on its criteria, before its time (3.5 s)
+  const auto t = column(out, "time [s]"), z = column(out, "wall.top.z [m]"), stage = column(out, "stage [-]");
+  const auto ps = column(out, "plate.stress [Pa]"), ubf = column(out, "unbalanced_force_ratio [-]");
+  auto z_at = [&](double when) { // the last logged stage-5 row at or before `when`
+    double zz = NAN;
+    for (size_t k = 0; k < t.size() && t[k] <= when + 1e-9; ++k)
+      if (stage[k] == 5)
+        zz = z[k];
+    return zz;
+  };
+  double t_first = NAN;
+  for (size_t k = 0; k < t.size(); ++k)
+    if (stage[k] == 5 && t[k] - t0 > window && std::abs(ps[k] - 25e3) < 0.03 * 25e3 && ubf[k] < 1) {
+      t_first = t[k];
+      break;
+    }
+  REQUIRE(std::isfinite(t_first));
+  CHECK((z_at(t_first - window) - z_at(t_first)) / window > v_rest); // still settling there
+  CHECK(t1 - t_first > window);                                        // and the stage went on
+  CHECK((z_at(t1 - window) - z_at(t1)) / window < 1.5 * v_rest);     // the rows 5 ms apart
+}
+
 TEST_CASE("pullout: grid_release = load gives the grid its pull mass for the normal load, which lasts normal_load_time",
           "[protocol]") {
   // The grid (mass scaling 2e4 in the preparation) takes pull_mass_scaling 2e3 when the normal

@@ -8,6 +8,12 @@
 
 namespace interlock::solver::prep {
 
+namespace {
+constexpr double kInf = std::numeric_limits<double>::infinity();
+constexpr const char* kRestT = "normal.load.window_start_time [s]";
+constexpr const char* kRestZ = "normal.load.window_start_z [m]";
+} // namespace
+
 double plan_area(const V4& lo, const V4& hi) { return (hi.x - lo.x) * (hi.y - lo.y); }
 
 double plate_stress(const Setup& st, size_t plate, double area) {
@@ -31,6 +37,11 @@ void declare_normal_load(ParamSet& p, const char* stress_default, const char* st
   p.real("normal_load_time", "0", Dim::Time, "s", 0, inf, false,
          "the loading stage's longest duration in simulated time (0: the preparation's deposit_time + "
          "settle_time, scaled like them); a dead weight on a loose specimen settles for longer");
+  p.real("plate_rest_speed", "0", Dim::Length, "mm", 0, inf, false,
+         "plate = weight: the loading stage ends only once the plate settled slower than this, mm/s, over "
+         "the last plate_rest_window (0: not asked; the stress and the unbalanced force ratio alone)");
+  p.real("plate_rest_window", "1", Dim::Time, "s", 0, inf, true,
+         "plate = weight: the window of simulated time over which plate_rest_speed is measured");
 }
 
 NormalLoad read_normal_load(const ParamSet& p) {
@@ -42,6 +53,8 @@ NormalLoad read_normal_load(const ParamSet& p) {
   n.weight = p.get_text("plate") == "weight";
   n.mass = p.get_real("plate_mass");
   n.max_time = p.get_real("normal_load_time");
+  n.rest_speed = p.get_real("plate_rest_speed");
+  n.rest_window = p.get_real("plate_rest_window");
   return n;
 }
 
@@ -74,7 +87,27 @@ Stage normal_load(const NormalLoad& n, const SpecimenKeys& k) {
     const double t = st.engine.time - report_get(st.report, "normal.load.start_time [s]");
     return t > 0 ? (w.load - w.mass * dot(w.velocity, w.normal) / t) / n.area : 0.0;
   };
-  s.done = [=](const Setup& st) { return on_target(stress_of(st)) && st.engine.unbalanced_force_ratio() < k.ubf; };
+  // A dead weight may sit on its target on average and the ratio dip below ubf while the specimen
+  // still settles under it (a loose clump packing for tens of seconds): with rest_speed set the
+  // stage also waits for the plate's settling over the last whole window to fall below it. The
+  // window's start is kept in the report, so a resumed run measures the same windows.
+  const bool rest = n.weight && n.rest_speed > 0;
+  if (rest)
+    s.control = [n](Setup& st, double) {
+      const double t = st.engine.time, z = st.engine.walls[n.plate].point.z;
+      const double t0 = report_get(st.report, kRestT, -1.0);
+      if (t0 < 0 || t - t0 >= n.rest_window) {
+        if (t0 >= 0)
+          report_set(st.report, "normal.load.settling_speed [m/s]", (report_get(st.report, kRestZ) - z) / (t - t0));
+        report_set(st.report, kRestT, t);
+        report_set(st.report, kRestZ, z);
+      }
+    };
+  s.done = [=](const Setup& st) {
+    if (rest && !(std::abs(report_get(st.report, "normal.load.settling_speed [m/s]", kInf)) < n.rest_speed))
+      return false;
+    return on_target(stress_of(st)) && st.engine.unbalanced_force_ratio() < k.ubf;
+  };
   s.leave = [=](Setup& st) {
     const double m = report_get(st.report, "lower.mass [kg]") + report_get(st.report, "upper.mass [kg]");
     const double z = st.engine.walls[n.plate].point.z;

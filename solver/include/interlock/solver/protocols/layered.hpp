@@ -51,6 +51,7 @@ struct NormalLoad {
   bool weight = false;
   double mass = 0;
   double max_time = 0; // the stage's longest duration (0: the preparation's)
+  double rest_speed = 0, rest_window = 1; // plate = weight: end only once it settles slower than rest_speed
   std::function<double(double)> volume;
 };
 Stage normal_load(const NormalLoad& n, const SpecimenKeys& k);
