@@ -75,9 +75,17 @@ BALLAST_THREADS ?= auto
 # the rate check take e.g. BALLAST_RATE=0.625mm BALLAST_PULL=15mm (docs/validation.md).
 BALLAST_RATE  ?=
 BALLAST_PULL  ?=
-# BALLAST_SETTLE=20s: the grid takes its pull mass at the normal load, which then lasts up to
-# that long (ends on its criterion), so the pull starts from a settled specimen (minutes more).
+# BALLAST_SETTLE=25s: the normal load lasts until the plate rests (settles slower than 0.02 mm/s
+# over a second) or that long, so the pull starts from a specimen at rest (minutes more).
+# BALLAST_DENSE=1: the clumps' spheres carry the stone's mass (1872 = 2600 kg/m3 x the clumps'
+# 0.72 of the polyhedra's volume, seed 002's convention), compacted without friction to 1340
+# kg/m3: a clump solid fraction of 0.51 where the default's is 0.43. BALLAST_PMS=: the grid's mass
+# scaling in the pull (the scene's 2e3). docs/validation.md, pullout in ballast.
 BALLAST_SETTLE ?=
+BALLAST_DENSE ?=
+BALLAST_PMS ?=
+BALLAST_DENSE_SET = --set material.agg.density=1872 --set protocol.prep_mu_factor=0 --set protocol.compact_cap=300kPa \
+  --set protocol.dry_density=1340
 BALLAST_SIZE_small = examples/07-pullout-ballast/scene.toml
 BALLAST_SIZE_paper = examples/07-pullout-ballast/scene.toml --set protocol.length=600mm --set protocol.width=400mm \
   --set protocol.height=400mm --set protocol.pull_distance=50mm
@@ -246,7 +254,9 @@ $(OUT)/pullout-ballast/%/report.csv: $(OUT)/pullout-ballast/clumps.h5
 	  --set grid.g.file=$(OUT)/pullout-ballast/$*/grid.h5 --set protocol.library=$(OUT)/pullout-ballast/clumps.h5 \
 	  --set protocol.seed=$(SEED) $(if $(BALLAST_RATE),--set protocol.pull_rate=$(BALLAST_RATE)) \
 	  $(if $(BALLAST_PULL),--set protocol.pull_distance=$(BALLAST_PULL)) \
-	  $(if $(BALLAST_SETTLE),--set protocol.grid_release=load --set protocol.normal_load_time=$(BALLAST_SETTLE)) --vtk $(OUT)/pullout-ballast/$*/vtk
+	  $(if $(BALLAST_SETTLE),--set protocol.normal_load_time=$(BALLAST_SETTLE) --set protocol.plate_rest_speed=0.02mm) \
+	  $(if $(BALLAST_DENSE),$(BALLAST_DENSE_SET)) $(if $(BALLAST_PMS),--set protocol.pull_mass_scaling=$(BALLAST_PMS)) \
+	  --vtk $(OUT)/pullout-ballast/$*/vtk
 	$(BUILD)/postproc/postproc curves $(OUT)/pullout-ballast/$*/run.h5 --stage pull --x pullout.displacement \
 	  --y pullout.force_per_m -o $(OUT)/pullout-ballast/$* -q
 	$(BUILD)/postproc/postproc report $(OUT)/pullout-ballast/$*/run.h5 -o $(OUT)/pullout-ballast/$* -q

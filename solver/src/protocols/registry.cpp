@@ -6,10 +6,12 @@ namespace interlock::solver {
 
 namespace {
 // The normal load (prep::declare_normal_load) and the pull or shear that follows it.
-constexpr const char* kPulloutTestKeys =
-    "normal_stress plate plate_mass servo_gain servo_max_speed stress_tolerance normal_load_time plate_rest_speed plate_rest_window pull_mass_scaling grid_release";
-constexpr const char* kShearTestKeys =
-    "normal_stress plate plate_mass servo_gain servo_max_speed stress_tolerance normal_load_time plate_rest_speed plate_rest_window";
+#define INTERLOCK_NORMAL_LOAD_KEYS                                                                           \
+  "normal_stress plate plate_mass servo_gain servo_max_speed stress_tolerance normal_load_time plate_rest_speed " \
+  "plate_rest_window"
+constexpr const char* kPulloutTestKeys = INTERLOCK_NORMAL_LOAD_KEYS " pull_mass_scaling grid_release";
+constexpr const char* kShearTestKeys = INTERLOCK_NORMAL_LOAD_KEYS;
+#undef INTERLOCK_NORMAL_LOAD_KEYS
 constexpr const char* kPullKeys = "pull_rate ramp pull_distance";
 constexpr const char* kShearKeys = "shear_rate ramp shear_distance peak_window shear_frames";
 } // namespace
