@@ -32,27 +32,51 @@ std::vector<std::string> words(const std::string& s) {
   return w;
 }
 
+// The protocol's keys that have not acted yet in a run saved after stage `saved_after`.
+std::vector<std::string> free_keys(const Setup& st, const Scene& sc, int saved_after) {
+  std::vector<std::string> free;
+  if (sc.protocol.empty())
+    return free;
+  const Protocol& pr = find_protocol(sc.protocol, sc.path);
+  auto index = [&](const std::string& name) {
+    for (size_t k = 0; k < st.stages.size(); ++k)
+      if (st.stages[k].name == name)
+        return static_cast<int>(k);
+    return static_cast<int>(st.stages.size());
+  };
+  if (saved_after < index(pr.test_from))
+    free = words(pr.test_keys);
+  if (saved_after < index(pr.motion_from)) {
+    for (auto& w : words(pr.motion_keys))
+      free.push_back(std::move(w));
+    if (pr.settings_motion_keys)
+      for (auto& w : words(pr.settings_motion_keys(sc.protocol_params)))
+        free.push_back(std::move(w));
+  }
+  return free;
+}
+
+// `identity` without the lines of the protocol keys in `keys`.
+std::string without(const std::string& identity, const std::vector<std::string>& keys) {
+  std::istringstream in(identity);
+  std::string out;
+  for (std::string l; std::getline(in, l);) {
+    bool drop = false;
+    for (const auto& k : keys)
+      drop = drop || l.rfind("protocol.\"" + k + "\"", 0) == 0;
+    if (!drop)
+      out += l + "\n";
+  }
+  return out;
+}
+
 } // namespace
 
 std::string preparation_identity(const Setup& st, const Scene& sc, int saved_after) {
   std::string id = "saved after stage = " + std::to_string(saved_after + 1) + "\n";
   id += "protocol = " + sc.protocol + "\n";
-  if (!sc.protocol.empty()) {
-    const Protocol& pr = find_protocol(sc.protocol, sc.path);
-    auto index = [&](const std::string& name) {
-      for (size_t k = 0; k < st.stages.size(); ++k)
-        if (st.stages[k].name == name)
-          return static_cast<int>(k);
-      return static_cast<int>(st.stages.size());
-    };
-    std::vector<std::string> free; // keys that have not acted yet in the saved run
-    if (saved_after < index(pr.test_from))
-      free = words(pr.test_keys);
-    if (saved_after < index(pr.motion_from))
-      for (auto& w : words(pr.motion_keys))
-        free.push_back(std::move(w));
-    id += lines("protocol.", sc.protocol_params, free);
-  }
+  if (!sc.protocol.empty())
+    id += lines("protocol.", sc.protocol_params, free_keys(st, sc, saved_after));
   id += lines("run.", sc.run,
               {"duration", "threads", "frame_interval", "series_interval", "checkpoint_interval", "save_state",
                "save_state_after", "start_from"});
@@ -97,7 +121,9 @@ void start_from_state(Setup& st, const Scene& sc, RunProgress& rp) {
   int after = -1;
   if (std::sscanf(stored.c_str(), "saved after stage = %d", &after) != 1)
     fail(path, "a prepared state without its stage line: not written by this build");
-  load_state(path, st.engine, saved, preparation_identity(st, sc, after - 1));
+  // A state saved by a build that let fewer keys differ holds lines of keys free here: they may differ.
+  const std::string identity = preparation_identity(st, sc, after - 1);
+  load_state(path, st.engine, saved, without(stored, free_keys(st, sc, after - 1)) == identity ? stored : identity);
   if (saved.stage >= static_cast<int>(st.stages.size()))
     fail(path, "a state after the last stage: nothing left to run");
   // Continuing with the state's own laws is the uninterrupted run, bit for bit; other laws keep

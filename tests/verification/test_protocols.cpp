@@ -164,6 +164,16 @@ std::pair<double, double> stage_span(const std::string& run, int index) {
   return {t0, t1};
 }
 
+// A reduced pullout under a dead-weight plate, its files named after `name`: one aperture by two
+// of the seed 000 grid, a 0.3 mm pull, `extra` [protocol] lines and `sets` on the command line.
+std::pair<Run, std::string> dead_weight_pullout(const std::string& name, const std::string& extra, const std::string& sets) {
+  const auto grid = preset_grid("seed000-biaxial65", name + "_grid.h5", "1", "2", {{"clamp-length", "30"}, {"trim-transverse", "back"}});
+  const auto out = (cli_dir() / (name + ".h5")).string();
+  const Run r = solver(pullout_scene(name + ".toml", grid, ball_library(), "plate = \"weight\"\n" + extra) + " -q -o " + out +
+                       " --set protocol.pull_distance=0.3mm " + sets);
+  return {r, out};
+}
+
 } // namespace
 
 TEST_CASE("a preparation that cannot reach its density ends in one line and leaves no partial file", "[protocol][errors]") {
@@ -314,11 +324,7 @@ TEST_CASE("pullout, reduced, under a surcharge plate: the dead weight carries it
   // plate = weight: the top plate is a dead weight of 25 kPa x the box's plan area. Over the
   // loading stage the spheres' mean push is its load less M dv / t (the plate at rest: the load);
   // the servo of the same run ends at 24.0 kPa and averages 19.6 kPa over the stage.
-  const auto grid = preset_grid("seed000-biaxial65", "pull_grid_w.h5", "1", "2", {{"clamp-length", "30"}, {"trim-transverse", "back"}});
-  const auto lib = ball_library();
-  const auto out = (cli_dir() / "pull_w.h5").string();
-  const Run r = solver(pullout_scene("pull_w.toml", grid, lib, "plate = \"weight\"\n") + " -q -o " + out +
-                       " --set protocol.pull_distance=0.3mm");
+  const auto [r, out] = dead_weight_pullout("pull_w", "", "");
   INFO(r.err);
   REQUIRE(r.code == 0);
   CHECK(report_value(out, "normal.load.target_reached [-]") == 1);
@@ -345,13 +351,9 @@ TEST_CASE("pullout: with plate_rest_speed the dead weight's loading ends only on
   // plate went down slower than that. ubf = 1 lets the ratio pass early (this small specimen's
   // ratio hovers near 1), so without the rest the stage would end at the first logged row on
   // target with the ratio below 1, the plate still going down faster than v_rest.
-  const auto grid = preset_grid("seed000-biaxial65", "pull_grid_rest.h5", "1", "2", {{"clamp-length", "30"}, {"trim-transverse", "back"}});
-  const auto lib = ball_library();
-  const auto out = (cli_dir() / "pull_rest.h5").string();
   constexpr double v_rest = 0.5e-3, window = 0.05; // m/s, s
-  const Run r = solver(pullout_scene("pull_rest.toml", grid, lib, "plate = \"weight\"\n") + " -q -o " + out +
-                       " --set protocol.ubf=1 --set protocol.plate_rest_speed=0.5mm --set protocol.plate_rest_window=0.05s"
-                       " --set protocol.pull_distance=0.3mm");
+  const auto [r, out] = dead_weight_pullout(
+      "pull_rest", "", "--set protocol.ubf=1 --set protocol.plate_rest_speed=0.5mm --set protocol.plate_rest_window=0.05s");
   INFO(r.err);
   REQUIRE(r.code == 0);
   const double v = report_value(out, "normal.load.settling_speed [m/s]");
@@ -380,24 +382,66 @@ TEST_CASE("pullout: with plate_rest_speed the dead weight's loading ends only on
 }
 
 TEST_CASE("pullout: grid_release = load gives the grid its pull mass for the normal load, which lasts normal_load_time",
-          "[protocol]") {
+          "[protocol][state]") {
   // The grid (mass scaling 2e4 in the preparation) takes pull_mass_scaling 2e3 when the normal
   // load begins, so the specimen settles under its load around the grid it is pulled with; the
-  // time step is set again there (the lighter grid's) and not at the pull.
-  const auto grid = preset_grid("seed000-biaxial65", "pull_grid_rel.h5", "1", "2", {{"clamp-length", "30"}, {"trim-transverse", "back"}});
-  const auto lib = ball_library();
-  const auto out = (cli_dir() / "pull_rel.h5").string();
-  const Run r = solver(pullout_scene("pull_rel.toml", grid, lib, "plate = \"weight\"\ngrid_release = \"load\"\n") + " -q -o " + out +
-                       " --set protocol.normal_load_time=0.4s --set protocol.pull_distance=0.3mm");
+  // time step is set again there (the lighter grid's) and not at the pull. The run saves its state
+  // after the load and is pulled from it: a pull from there may not change the pull mass, which
+  // has acted.
+  const auto state = (cli_dir() / "pull_rel.state").string();
+  const std::string keys = " --set protocol.normal_load_time=0.4s --set protocol.pull_distance=0.3mm";
+  const auto [r, out] = dead_weight_pullout("pull_rel", "grid_release = \"load\"\n",
+                                            keys + " --set run.save_state=" + state + " --set run.save_state_after=normal.load");
   INFO(r.err);
   REQUIRE(r.code == 0);
-  const auto names = interlock::H5File::open(out).attr_text("/report", "names");
-  CHECK_THAT(names, Contains("normal.load.dt [s]"));
-  CHECK_THAT(names, !Contains("pull.dt [s]"));
   CHECK(report_value(out, "normal.load.dt [s]") < 0.9 * report_value(out, "walls.removed.dt [s]"));
   const auto [t0, t1] = stage_span(out, 5);
   CHECK(t1 - t0 == Approx(0.4).margin(0.011)); // rows 5 ms apart (the default would be 3.5 s)
-  CHECK(report_value(out, "pullout.peak_force [N]") > 0);
+  const auto scene = (cli_dir() / "pull_rel.toml").string();
+  const auto pulled = (cli_dir() / "pull_rel_pulled.h5").string();
+  const Run p = solver(scene + " -q -o " + pulled + keys + " --set run.start_from=" + state);
+  INFO(p.err);
+  REQUIRE(p.code == 0);
+  const auto names = interlock::H5File::open(pulled).attr_text("/report", "names");
+  CHECK_THAT(names, Contains("normal.load.dt [s]"));
+  CHECK_THAT(names, !Contains("pull.dt [s]"));
+  CHECK(report_value(pulled, "pullout.peak_force [N]") > 0);
+  const auto again = (cli_dir() / "pull_rel_again.h5").string();
+  const Run a = solver(scene + " -q -o " + again + keys + " --set run.start_from=" + state + " --set protocol.pull_mass_scaling=200");
+  CHECK(a.code != 0);
+  CHECK_THAT(a.err, Contains("pull_mass_scaling") && Contains("prepared by a different scene"));
+  CHECK_FALSE(fs::exists(again));
+}
+
+TEST_CASE("pullout: a grid released at the pull may take another pull mass in a run from the loaded state",
+          "[protocol][state]") {
+  // grid_release = pull: the normal load runs with the preparation's grid (mass scaling 2e4), so
+  // a state saved after it has not used pull_mass_scaling. Pulled from it with the scene's 2e3 and
+  // with a grid ten times lighter (2e2), the lighter pull's step is sqrt(10) shorter (the grid's
+  // spheres set the step in the pull).
+  const auto state = (cli_dir() / "pull_sv.state").string();
+  const std::string keys = " --set protocol.normal_load_time=0.4s --set protocol.pull_distance=0.3mm";
+  const auto [r, out] = dead_weight_pullout("pull_sv", "", keys + " --set run.save_state=" + state + " --set run.save_state_after=normal.load");
+  INFO(r.err);
+  REQUIRE(r.code == 0);
+  const auto scene = (cli_dir() / "pull_sv.toml").string();
+  auto pull = [&](const std::string& name, const std::string& sets) {
+    const auto o = (cli_dir() / name).string();
+    return std::pair{solver(scene + " -q -o " + o + keys + " --set run.start_from=" + state + sets), o};
+  };
+  const auto [a, heavy] = pull("pull_sv_heavy.h5", "");
+  const auto [b, light] = pull("pull_sv_light.h5", " --set protocol.pull_mass_scaling=200");
+  INFO(a.err << b.err);
+  REQUIRE(a.code == 0);
+  REQUIRE(b.code == 0);
+  CHECK(report_value(light, "pull.dt [s]") == Approx(report_value(heavy, "pull.dt [s]") / std::sqrt(10.0)).epsilon(0.01));
+  CHECK(report_value(light, "pullout.peak_force [N]") > 0);
+  CHECK(report_value(light, "pullout.peak_force [N]") != report_value(heavy, "pullout.peak_force [N]"));
+  // A preparation key is still refused.
+  const auto [c, bad] = pull("pull_sv_bad.h5", " --set protocol.dry_density=1200");
+  CHECK(c.code != 0);
+  CHECK_THAT(c.err, Contains("dry_density"));
+  CHECK_FALSE(fs::exists(bad));
 }
 
 TEST_CASE("pullout: a grid that does not fit the box, or does not reach out of it, is refused", "[protocol][errors]") {

@@ -52,7 +52,8 @@ void declare_pullout(ParamSet& p) {
            "grid free of the preparation's compression; held: fixed from the grid's insertion");
   p.real("pull_mass_scaling", "0", Dim::None, "", 0, kInf, false,
          "the grid material's mass scaling during the pull (0: keep the scene's); a heavy grid "
-         "speeds up the preparation, a light one keeps the pull free of its inertia");
+         "speeds up the preparation, a light one keeps the pull free of its inertia (with grid_release = "
+         "pull it may differ in a run from a state saved after the normal load)");
   p.choice("grid_release", "pull", {"pull", "load"},
            "when the grid takes pull_mass_scaling: at the pull, or at the normal load, so that the "
            "specimen settles under its load around the grid as it will be pulled (a heavy grid "

@@ -14,6 +14,10 @@ constexpr const char* kShearTestKeys = INTERLOCK_NORMAL_LOAD_KEYS;
 #undef INTERLOCK_NORMAL_LOAD_KEYS
 constexpr const char* kPullKeys = "pull_rate ramp pull_distance";
 constexpr const char* kShearKeys = "shear_rate ramp shear_distance peak_window shear_frames";
+// A grid released at the pull takes its pull mass only there.
+const char* pullout_motion_keys(const ParamSet& p) {
+  return p.get_text("grid_release") == "pull" ? "pull_mass_scaling" : "";
+}
 } // namespace
 
 const std::vector<Protocol>& protocols() {
@@ -29,7 +33,7 @@ const std::vector<Protocol>& protocols() {
       {"pullout", declare_pullout,
        "pullout box with a front slot, servo normal stress on top, clamp pulled outside the box at a "
        "ramped then constant rate (seeds 000, 002, 003)",
-       build_pullout, kPulloutTestKeys, "normal.load", kPullKeys, "pull"},
+       build_pullout, kPulloutTestKeys, "normal.load", kPullKeys, "pull", pullout_motion_keys},
       {"direct-shear", declare_direct_shear,
        "direct shear box, aggregate alone or a grid-aggregate interface: upper box fixed over a longer "
        "lower box moved at a ramped then constant rate, servo normal stress on top (seed 001)",

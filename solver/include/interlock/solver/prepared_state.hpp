@@ -3,7 +3,8 @@
 // `[run] save_state` ends after the stage `save_state_after` and writes its complete state; a
 // run with `[run] start_from` reads it and goes on with the next stage. The later run may differ
 // from the preparing one only in what acts after the preparation: the contact laws, the contact
-// effects, the protocol's loading keys (Protocol::test_keys, motion_keys) and the output settings. Everything
+// effects, the protocol's loading keys (Protocol::test_keys, motion_keys, settings_motion_keys) and the
+// output settings. Everything
 // else is the state's identity and must agree, or the run is refused naming the first key that
 // differs.
 #include "interlock/solver/checkpoint.hpp"

@@ -27,6 +27,9 @@ struct Protocol {
   // normal load).
   const char* motion_keys = "";
   const char* motion_from = "";
+  // Keys that act only from `motion_from` on with these settings (a pullout's grid mass in the
+  // pull when the grid is released at the pull), or nullptr.
+  const char* (*settings_motion_keys)(const ParamSet&) = nullptr;
 };
 
 const std::vector<Protocol>& protocols();
