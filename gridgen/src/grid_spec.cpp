@@ -9,7 +9,6 @@
 namespace interlock::gridgen {
 namespace {
 
-constexpr double kInf = std::numeric_limits<double>::infinity();
 
 struct ClassDefault {
   BondClass cls;

@@ -12,7 +12,6 @@
 namespace interlock::solver {
 namespace {
 
-constexpr double kInf = std::numeric_limits<double>::infinity();
 
 void declare_material(ParamSet& p) {
   p.real("density", "2650", Dim::Density, "kg/m3", 0, kInf, true, "solid density");

@@ -18,7 +18,6 @@
 
 namespace interlock::solver {
 namespace {
-constexpr double kInf = std::numeric_limits<double>::infinity();
 constexpr double kPi = 3.14159265358979323846;
 } // namespace
 

@@ -17,7 +17,6 @@
 
 namespace interlock::solver {
 namespace {
-constexpr double kInf = std::numeric_limits<double>::infinity();
 
 // A wall x = x0 facing `nx` (+1 or -1) across the box width, from z0 to z1.
 Wall end_wall(const std::string& name, double x0, double nx, double hw, double z0, double z1, int m) {

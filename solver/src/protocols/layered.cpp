@@ -9,7 +9,6 @@
 namespace interlock::solver::prep {
 
 namespace {
-constexpr double kInf = std::numeric_limits<double>::infinity();
 constexpr const char* kRestT = "normal.load.window_start_time [s]";
 constexpr const char* kRestZ = "normal.load.window_start_z [m]";
 } // namespace
@@ -22,25 +21,24 @@ double plate_stress(const Setup& st, size_t plate, double area) {
 }
 
 void declare_normal_load(ParamSet& p, const char* stress_default, const char* stress_doc) {
-  constexpr double inf = std::numeric_limits<double>::infinity();
-  p.real("normal_stress", stress_default, Dim::Stress, "kPa", 0, inf, true, stress_doc);
+  p.real("normal_stress", stress_default, Dim::Stress, "kPa", 0, kInf, true, stress_doc);
   p.choice("plate", "servo", {"servo", "weight"},
            "servo: the top plate servos to the normal stress (seeds 000, 001); weight: it is a dead weight "
            "of that stress on the specimen, a surcharge plate (seed 002), free to settle and to rise");
-  p.real("plate_mass", "0", Dim::None, "", 0, inf, false,
+  p.real("plate_mass", "0", Dim::None, "", 0, kInf, false,
          "plate = weight: the plate's mass, kg (0: the load's own, stress x area / 9.81 m/s2); the run's "
          "density scaling multiplies it like the spheres'");
-  p.real("servo_gain", "2e-6", Dim::None, "", 0, inf, true, "top plate servo gain, m/s per Pa");
-  p.real("servo_max_speed", "0.05", Dim::None, "", 0, inf, true, "top plate servo speed limit, m/s");
+  p.real("servo_gain", "2e-6", Dim::None, "", 0, kInf, true, "top plate servo gain, m/s per Pa");
+  p.real("servo_max_speed", "0.05", Dim::None, "", 0, kInf, true, "top plate servo speed limit, m/s");
   p.real("stress_tolerance", "0.03", Dim::None, "", 0, 1, true,
          "the loading stage ends when the plate stress is within this fraction of the target");
-  p.real("normal_load_time", "0", Dim::Time, "s", 0, inf, false,
+  p.real("normal_load_time", "0", Dim::Time, "s", 0, kInf, false,
          "the loading stage's longest duration in simulated time (0: the preparation's deposit_time + "
          "settle_time, scaled like them); a dead weight on a loose specimen settles for longer");
-  p.real("plate_rest_speed", "0", Dim::Length, "mm", 0, inf, false,
+  p.real("plate_rest_speed", "0", Dim::Length, "mm", 0, kInf, false,
          "plate = weight: the loading stage ends only once the plate settled slower than this, mm/s, over "
          "the last plate_rest_window (0: not asked; the stress and the unbalanced force ratio alone)");
-  p.real("plate_rest_window", "1", Dim::Time, "s", 0, inf, true,
+  p.real("plate_rest_window", "1", Dim::Time, "s", 0, kInf, true,
          "plate = weight: the window of simulated time over which plate_rest_speed is measured");
 }
 

@@ -11,7 +11,6 @@
 namespace interlock::solver::prep {
 namespace {
 constexpr double kPi = 3.14159265358979323846;
-constexpr double kInf = std::numeric_limits<double>::infinity();
 } // namespace
 
 std::vector<double> draw_diameters(const Grading& g, double solid_volume, std::mt19937_64& rng) {

@@ -19,7 +19,6 @@
 
 namespace interlock::solver {
 namespace {
-constexpr double kInf = std::numeric_limits<double>::infinity();
 using prep::plane_wall;
 
 // A rectangle in the plane x = x0 facing +x, spanning y in [-hw, hw] and z in [z0, z1].

@@ -15,7 +15,6 @@
 
 namespace interlock::solver {
 namespace {
-constexpr double kInf = std::numeric_limits<double>::infinity();
 double comp(const Vec3& x, int k) { return x[k]; }
 double comp(const V4& x, int k) { return k == 0 ? x.x : k == 1 ? x.y : x.z; }
 } // namespace

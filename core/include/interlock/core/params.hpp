@@ -12,6 +12,9 @@
 
 namespace interlock {
 
+// The open end of a key's range (ParamSet::real's lo and hi).
+inline constexpr double kInf = std::numeric_limits<double>::infinity();
+
 enum class ParamKind { Real, Integer, Choice, Text, Vec3 };
 
 struct ParamSpec {
@@ -19,8 +22,8 @@ struct ParamSpec {
   ParamKind kind = ParamKind::Real;
   Dim dim = Dim::None;
   std::string cli_unit; // unit of a bare number on the command line / in TOML ("mm"); empty = SI
-  double lo = -std::numeric_limits<double>::infinity();
-  double hi = std::numeric_limits<double>::infinity();
+  double lo = -kInf;
+  double hi = kInf;
   bool lo_open = false; // lo itself excluded (strictly positive sizes)
   std::vector<std::string> choices;
   std::string doc;
