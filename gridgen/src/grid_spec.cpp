@@ -9,7 +9,6 @@
 namespace interlock::gridgen {
 namespace {
 
-
 struct ClassDefault {
   BondClass cls;
   const char* emod;

@@ -12,7 +12,6 @@
 namespace interlock::solver {
 namespace {
 
-
 void declare_material(ParamSet& p) {
   p.real("density", "2650", Dim::Density, "kg/m3", 0, kInf, true, "solid density");
   p.real("mass_scaling", "1", Dim::None, "", 0, kInf, true,
