@@ -45,6 +45,11 @@ inline std::vector<double> column(const std::string& run, const std::string& nam
   return out;
 }
 
+inline bool has_report_value(const std::string& run, const std::string& name) {
+  const auto f = interlock::H5File::open(run);
+  return name_index(f.attr_text("/report", "names"), name) < f.read_f64("/report/values").size();
+}
+
 inline double report_value(const std::string& run, const std::string& name) {
   const auto f = interlock::H5File::open(run);
   const auto v = f.read_f64("/report/values");

@@ -86,6 +86,75 @@ TEST_CASE("triaxial, reduced: confinement, two load cycles, settlement per cycle
   }
 }
 
+TEST_CASE("triaxial, monotonic: the platen at a constant rate under the confinement; peak deviator, friction angle, "
+          "volumetric strain; one prepared specimen at two rates", "[verification][protocol]") {
+  const auto grid = preset_grid("seed004-rect46x64", "tri_grid.h5", "3", "2");
+  const auto scene = triaxial_scene("tri_m.toml", grid, ball_library(),
+                                    "grid = \"none\"\nloading = \"monotonic\"\naxial_rate = \"2.5 mm\"\n"
+                                    "axial_strain = 0.04\n");
+  const auto state = (cli_dir() / "tri_m.state").string();
+  Run r = solver(scene + " -q -o " + (cli_dir() / "tri_m_prep.h5").string() + " --set run.save_state=" + state +
+                 " --set run.save_state_after=confine");
+  INFO(r.err);
+  REQUIRE(r.code == 0);
+  const auto out = (cli_dir() / "tri_mono_run.h5").string();
+  r = solver(scene + " -q -o " + out + " --set run.start_from=" + state);
+  REQUIRE(r.code == 0);
+  const auto stage = column(out, "stage [-]");
+  CHECK(stage.back() == 6); // 5 preparation stages, confine, compress: no cycles
+  CHECK_FALSE(has_report_value(out, "cycles.done [-]"));
+  // Ended on the strain asked for, within the last check interval (50 steps).
+  const double eps = report_value(out, "compression.final_strain [-]");
+  CHECK(eps >= 0.04);
+  CHECK(eps < 0.041);
+  // The membrane held the confinement while the platen moved: the mean over the compression.
+  const auto sr = column(out, "triaxial.radial_stress [Pa]"), q = column(out, "triaxial.deviator [Pa]");
+  const auto ea = column(out, "triaxial.axial_strain [-]"), ev = column(out, "triaxial.volumetric_strain [-]");
+  double sum = 0, n = 0;
+  for (size_t k = 0; k < stage.size(); ++k)
+    if (stage[k] == 6) {
+      sum += sr[k];
+      n += 1;
+      CHECK(std::isfinite(q[k]));
+      CHECK(std::abs(ev[k]) < 0.1);
+      CHECK(ea[k] >= -1e-4);
+    }
+  REQUIRE(n > 10);
+  CHECK(sum / n == Approx(34.5e3).epsilon(0.1));
+  // A granular specimen carries a positive deviator with a peak friction angle of a granular
+  // material, sin(phi) = q / (q + 2 s3) at the peak, reached inside the test.
+  const double qp = report_value(out, "compression.peak_deviator [Pa]");
+  const double s3 = report_value(out, "compression.radial_stress_at_peak [Pa]");
+  const double phi = report_value(out, "compression.friction_angle [deg]");
+  CHECK(qp > 10e3);
+  CHECK(phi == Approx(std::asin(qp / (qp + 2 * s3)) * 180 / 3.14159265358979).margin(1e-9));
+  CHECK(phi > 15);
+  CHECK(phi < 60);
+  const double ep = report_value(out, "compression.strain_at_peak [-]");
+  CHECK(ep > 0);
+  CHECK(ep <= 0.04);
+  // The volume from the membrane: at the confinement at most the 8-gon of radius R (where the
+  // segments start) times the height; the servo has moved them in a little onto the packing.
+  const double h0 = report_value(out, "specimen.height [m]"), v0 = 8 * std::tan(3.14159265358979 / 8) * 0.06 * 0.06 * h0;
+  CHECK(report_value(out, "specimen.volume [m3]") <= 1.001 * v0);
+  CHECK(report_value(out, "specimen.volume [m3]") > 0.8 * v0);
+  CHECK(std::isfinite(report_value(out, "compression.final_volumetric_strain [-]")));
+  check_clumps_inside(out, -0.09, 0.09, 0.09, 0.2);
+
+  // The same specimen at twice the rate: the rate is a loading key, the confinement is not.
+  const auto fast = (cli_dir() / "tri_mono_fast.h5").string();
+  r = solver(scene + " -q -o " + fast + " --set run.start_from=" + state + " --set protocol.axial_rate=5mm");
+  REQUIRE(r.code == 0);
+  CHECK(report_value(fast, "compression.rate [m/s]") == Approx(5e-3));
+  CHECK(report_value(fast, "specimen.height [m]") == h0);
+  CHECK(report_value(fast, "compression.peak_deviator [Pa]") != qp);
+  const auto bad = (cli_dir() / "tri_mono_bad.h5").string();
+  r = solver(scene + " -q -o " + bad + " --set run.start_from=" + state + " --set protocol.confining_stress=50kPa");
+  CHECK(r.code != 0);
+  CHECK_THAT(r.err, Contains("confining_stress"));
+  CHECK_FALSE(fs::exists(bad));
+}
+
 TEST_CASE("triaxial: particles wider than the radius, or a grid too small for the specimen, are refused", "[protocol][errors]") {
   const auto lib = ball_library();
   const auto out = (cli_dir() / "tri_bad.h5").string();
@@ -97,5 +166,9 @@ TEST_CASE("triaxial: particles wider than the radius, or a grid too small for th
   r = solver(triaxial_scene("tri_wide.toml", small, lib, "grid = \"none\"\n") + " -q -o " + out + " --set protocol.d50=70mm");
   CHECK(r.code != 0);
   CHECK_THAT(r.err, Contains("d50"));
+  CHECK_FALSE(fs::exists(out));
+  r = solver(triaxial_scene("tri_load.toml", small, lib, "grid = \"none\"\nloading = \"sideways\"\n") + " -q -o " + out);
+  CHECK(r.code != 0);
+  CHECK_THAT(r.err, Contains("loading") && Contains("sideways"));
   CHECK_FALSE(fs::exists(out));
 }

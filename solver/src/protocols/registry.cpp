@@ -14,6 +14,10 @@ constexpr const char* kShearTestKeys = INTERLOCK_NORMAL_LOAD_KEYS;
 #undef INTERLOCK_NORMAL_LOAD_KEYS
 constexpr const char* kPullKeys = "pull_rate ramp pull_distance";
 constexpr const char* kShearKeys = "shear_rate ramp shear_distance peak_window shear_frames";
+// The triaxial's cyclic loading acts from the first cycle on, its monotonic loading from the
+// compression on (each is absent from the other's stages, where it never acts).
+constexpr const char* kCyclicKeys = "deviator load_time rest_time";
+constexpr const char* kMonotonicKeys = "axial_rate axial_ramp axial_strain peak_window";
 // A grid released at the pull takes its pull mass only there.
 const char* pullout_motion_keys(const ParamSet& p) {
   return p.get_text("grid_release") == "pull" ? "pull_mass_scaling" : "";
@@ -40,8 +44,9 @@ const std::vector<Protocol>& protocols() {
        build_direct_shear, kShearTestKeys, "normal.load", kShearKeys, "shear"},
       {"triaxial", declare_triaxial,
        "repeated-load triaxial: a cylinder in a radial-only segmented membrane at the confining stress, a "
-       "haversine deviator on the top platen, permanent settlement per cycle, grid or none (seed 004)",
-       build_triaxial},
+       "haversine deviator on the top platen, permanent settlement per cycle, grid or none (seed 004); or "
+       "monotonic: the platen at a constant rate, peak deviator and friction angle",
+       build_triaxial, kCyclicKeys, "cycle.1", kMonotonicKeys, "compress"},
   };
   return p;
 }

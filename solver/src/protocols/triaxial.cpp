@@ -4,7 +4,11 @@
 // haversine deviator (`load_time` of load, `rest_time` of rest) for `cycles` cycles; a grid at
 // `grid_level` or none. The specimen is built in two layers around the grid level as in the
 // pullout (protocols/layered); a mould above the membrane holds the loose fill and goes after
-// compaction. Reports the permanent settlement and axial strain at the end of every cycle.
+// compaction. Reports the permanent settlement and axial strain at the end of every cycle. With
+// loading = "monotonic" the platen instead moves down at a constant axial rate under the same
+// confinement (a drained compression test: the specimen's strength and friction angle, the
+// quantity a clump model is calibrated to), and the peak deviator, the strain at it, the peak
+// friction angle and the volumetric strain are reported.
 #include "interlock/solver/protocols/grid_place.hpp"
 #include "interlock/solver/protocols/layered.hpp"
 #include "interlock/solver/protocols/protocol.hpp"
@@ -40,11 +44,77 @@ void declare_triaxial(ParamSet& p) {
   p.real("load_time", "0.4", Dim::Time, "s", 0, kInf, true, "haversine load pulse duration (seed 004: 0.4 s)");
   p.real("rest_time", "0.6", Dim::Time, "s", 0, kInf, false, "rest between pulses (seed 004: 0.6 s)");
   p.integer("cycles", 20, 1, 1000000, "load cycles (seed 004: 100 in DEM, 10,000 in the laboratory)");
+  p.choice("loading", "cyclic", {"cyclic", "monotonic"},
+           "cyclic: the haversine deviator pulses (seed 004); monotonic: the platen moves down at axial_rate to "
+           "axial_strain under the same confinement (the strength test a clump model is calibrated to)");
+  p.real("axial_rate", "10", Dim::Length, "mm", 0, kInf, true, "monotonic loading: platen speed after the ramp, mm/s");
+  p.real("axial_ramp", "0.5", Dim::Length, "mm", 0, kInf, false,
+         "monotonic loading: the platen speed rises linearly from zero over this displacement");
+  p.real("axial_strain", "0.08", Dim::None, "", 0, 0.5, true, "monotonic loading: the test ends at this axial strain");
+  p.real("peak_window", "0.003", Dim::None, "", 0, 0.5, false,
+         "monotonic loading: the deviator is averaged over this much axial strain before its peak is taken");
   p.real("platen_gain", "4e-6", Dim::None, "", 0, kInf, true, "top platen servo gain, m/s per Pa");
   p.real("platen_max_speed", "0.1", Dim::None, "", 0, kInf, true, "top platen servo speed limit, m/s");
   p.real("stress_tolerance", "0.05", Dim::None, "", 0, 1, true,
          "confinement ends when the platen and the mean membrane stress are within this fraction of the target");
 }
+
+namespace {
+// Monotonic loading: the platen moves down at axial_rate (ramped from zero) under the membrane's
+// servoed confinement until the axial strain reaches axial_strain. The deviator and the radial
+// stress are averaged exponentially over peak_window of axial strain; their peak gives the peak
+// friction angle, sin(phi) = (s1 - s3) / (s1 + s3).
+template <class Axial, class Radial, class Volume>
+void add_compression(Setup& st, const ParamSet& p, size_t top, double H, double s3_target, Axial axial, Radial radial,
+                     Volume volume) {
+  const double v = p.get_real("axial_rate"), ramp = p.get_real("axial_ramp"), eps_end = p.get_real("axial_strain");
+  const double t_ramp = ramp > 0 ? 2 * ramp / v : 0, t_avg = p.get_real("peak_window") * H / v;
+  auto strain = [=](const Setup& s) {
+    return (report_get(s.report, "cycles.platen_z0 [m]") - s.engine.walls[top].point.z) /
+           report_get(s.report, "specimen.height [m]");
+  };
+  Stage cs;
+  cs.name = "compress";
+  // Ends on the strain reached (the specimen's height is known once confined); the duration
+  // allows for a specimen up to twice the nominal height.
+  cs.max_duration = t_ramp + 2 * eps_end * H / v;
+  cs.enter = [=](Setup& s) {
+    Wall& w = s.engine.walls[top];
+    w.servo = false;
+    report_set(s.report, "compression.smoothed_deviator [Pa]", axial(s) - radial(s));
+    report_set(s.report, "compression.smoothed_radial [Pa]", radial(s));
+  };
+  cs.control = [=](Setup& s, double t) {
+    s.engine.walls[top].velocity = {0, 0, -ramp_speed(v, t_ramp, t + s.engine.dt), 0};
+    const double a = t_avg > 0 ? std::min(1.0, s.engine.dt / t_avg) : 1.0;
+    const double r = radial(s);
+    const double qa = report_get(s.report, "compression.smoothed_deviator [Pa]") * (1 - a) +
+                      a * (axial(s) - r);
+    const double ra = report_get(s.report, "compression.smoothed_radial [Pa]") * (1 - a) + a * r;
+    report_set(s.report, "compression.smoothed_deviator [Pa]", qa);
+    report_set(s.report, "compression.smoothed_radial [Pa]", ra);
+    if (t > t_ramp && qa > report_get(s.report, "compression.peak_deviator [Pa]", -kInf)) {
+      const double h0 = report_get(s.report, "specimen.height [m]");
+      report_set(s.report, "compression.peak_deviator [Pa]", qa);
+      report_set(s.report, "compression.radial_stress_at_peak [Pa]", ra);
+      report_set(s.report, "compression.strain_at_peak [-]", strain(s) - v * t_avg / h0);
+      report_set(s.report, "compression.friction_angle [deg]", std::asin(qa / (qa + 2 * ra)) * 180 / kPi);
+      report_set(s.report, "compression.volumetric_strain_at_peak [-]",
+                 1 - volume(s) / report_get(s.report, "specimen.volume [m3]"));
+    }
+  };
+  cs.done = [=](const Setup& s) { return strain(s) >= eps_end; };
+  cs.leave = [=](Setup& s) {
+    s.engine.walls[top].velocity = {};
+    report_set(s.report, "compression.rate [m/s]", v);
+    report_set(s.report, "compression.confining_stress [Pa]", s3_target);
+    report_set(s.report, "compression.final_strain [-]", strain(s));
+    report_set(s.report, "compression.final_deviator [Pa]", report_get(s.report, "compression.smoothed_deviator [Pa]"));
+    report_set(s.report, "compression.final_volumetric_strain [-]", 1 - volume(s) / report_get(s.report, "specimen.volume [m3]"));
+  };
+  st.stages.push_back(cs);
+}
+} // namespace
 
 void build_triaxial(Setup& st, const Scene& sc) {
   const ParamSet& p = sc.protocol_params;
@@ -131,13 +201,29 @@ void build_triaxial(Setup& st, const Scene& sc) {
     lay.removed.push_back(w);
   prep::add_layered_stages(st, lay, k, std::make_shared<const ClumpLibrary>(read_clumps(k.library)), where);
 
-  const double A = kPi * R * R, tol = p.get_real("stress_tolerance");
+  const double tol = p.get_real("stress_tolerance");
   auto radial = [=](const Setup& s) { // mean membrane stress
     double sum = 0;
     for (size_t w = mem0; w < mem1; ++w)
       sum += -dot(s.engine.walls[w].force, s.engine.walls[w].normal) / s.engine.walls[w].servo_area;
     return sum / static_cast<double>(mem1 - mem0);
   };
+  // The specimen's cross-section now: the membrane's (each segment's distance r from the axis;
+  // the polygon of n segments at r has the area n r^2 tan(pi/n)), and its volume with the
+  // platen's height. The platen's stress is taken on this cross-section (the area correction of
+  // a triaxial test), for its servo as for the measured deviator.
+  const double nseg = static_cast<double>(ms.segments);
+  auto area = [=](const Setup& s) {
+    double r2 = 0;
+    for (size_t w = mem0; w < mem1; ++w) {
+      const Wall& m = s.engine.walls[w];
+      const double r = -(m.point.x * m.normal.x + m.point.y * m.normal.y);
+      r2 += r * r;
+    }
+    return nseg * std::tan(kPi / nseg) * r2 / static_cast<double>(mem1 - mem0);
+  };
+  auto volume = [=](const Setup& s) { return area(s) * s.engine.walls[top].point.z; };
+  auto axial = [=](const Setup& s) { return prep::plate_stress(s, top, area(s)); };
   const double pg = p.get_real("platen_gain"), pv = p.get_real("platen_max_speed");
   Stage conf;
   conf.name = "confine";
@@ -149,26 +235,32 @@ void build_triaxial(Setup& st, const Scene& sc) {
     Wall& t = s.engine.walls[top];
     t.servo = true;
     t.servo_target = sc_;
-    t.servo_area = A;
+    t.servo_area = area(s);
     t.servo_gain = pg;
     t.servo_max_speed = pv;
   };
+  conf.control = [=](Setup& s, double) { s.engine.walls[top].servo_area = area(s); };
   conf.done = [=](const Setup& s) {
-    return std::abs(prep::plate_stress(s, top, A) - sc_) < tol * sc_ && std::abs(radial(s) - sc_) < tol * sc_ &&
+    return std::abs(axial(s) - sc_) < tol * sc_ && std::abs(radial(s) - sc_) < tol * sc_ &&
            s.engine.unbalanced_force_ratio() < k.ubf;
   };
   conf.leave = [=](Setup& s) {
     const double z = s.engine.walls[top].point.z;
     const double m = report_get(s.report, "lower.mass [kg]") + report_get(s.report, "upper.mass [kg]");
-    prep::report_state(s, "specimen", 0, z, A, m, k.solid_density, prep::layers_clump_volume(s.report));
-    report_set(s.report, "specimen.platen_stress [Pa]", prep::plate_stress(s, top, A));
+    prep::report_state_volume(s, "specimen", z, volume(s), m, k.solid_density, prep::layers_clump_volume(s.report));
+    report_set(s.report, "specimen.platen_stress [Pa]", axial(s));
     report_set(s.report, "specimen.radial_stress [Pa]", radial(s));
     report_set(s.report, "cycles.platen_z0 [m]", z);
+    report_set(s.report, "specimen.volume [m3]", volume(s));
   };
   st.stages.push_back(conf);
 
+  const bool monotonic = p.get_text("loading") == "monotonic";
+  if (monotonic)
+    add_compression(st, p, top, H, sc_, axial, radial, volume);
+
   const double q = p.get_real("deviator"), tl = p.get_real("load_time"), tr = p.get_real("rest_time");
-  const long n = p.get_int("cycles");
+  const long n = monotonic ? 0 : p.get_int("cycles");
   auto target_q = [=](double t) { return t < tl ? 0.5 * q * (1 - std::cos(2 * kPi * t / tl)) : 0.0; };
   for (long c = 1; c <= n; ++c) {
     Stage cy;
@@ -176,7 +268,8 @@ void build_triaxial(Setup& st, const Scene& sc) {
     cy.max_duration = tl + tr;
     cy.control = [=](Setup& s, double t) {
       s.engine.walls[top].servo_target = sc_ + target_q(t + s.engine.dt);
-      const double dq = prep::plate_stress(s, top, A) - radial(s);
+      s.engine.walls[top].servo_area = area(s);
+      const double dq = axial(s) - radial(s);
       if (dq > report_get(s.report, "cycles.peak_deviator [Pa]", -kInf))
         report_set(s.report, "cycles.peak_deviator [Pa]", dq);
     };
@@ -193,7 +286,8 @@ void build_triaxial(Setup& st, const Scene& sc) {
   report_set(st.report, "triaxial.reinforced [-]", g >= 0 ? 1 : 0);
 
   st.extra_series = {"triaxial.settlement [m]", "triaxial.axial_strain [-]", "triaxial.deviator [Pa]",
-                     "triaxial.deviator_target [Pa]", "triaxial.radial_stress [Pa]", "triaxial.cycle [-]"};
+                     "triaxial.deviator_target [Pa]", "triaxial.radial_stress [Pa]", "triaxial.cycle [-]",
+                     "triaxial.volumetric_strain [-]"};
   st.extra_row = [=](const Setup& s, std::vector<double>& r) {
     const double z0 = report_get(s.report, "cycles.platen_z0 [m]"), h0 = report_get(s.report, "specimen.height [m]");
     const Wall& w = s.engine.walls[top];
@@ -201,8 +295,10 @@ void build_triaxial(Setup& st, const Scene& sc) {
     const double set = cycling ? z0 - w.point.z : 0.0;
     const double done = report_get(s.report, "cycles.done [-]", 0);
     const double target = w.active && w.servo ? w.servo_target - sc_ : 0.0;
-    r.insert(r.end(), {set, cycling ? set / h0 : 0.0, w.active ? prep::plate_stress(s, top, A) - radial(s) : 0.0,
-                       target, radial(s), cycling ? done + 1 : 0.0});
+    const double v0 = report_get(s.report, "specimen.volume [m3]", 0);
+    r.insert(r.end(), {set, cycling ? set / h0 : 0.0, w.active ? axial(s) - radial(s) : 0.0,
+                       target, radial(s), cycling && !monotonic ? done + 1 : 0.0,
+                       cycling && v0 > 0 ? 1 - volume(s) / v0 : 0.0});
   };
 }
 
