@@ -16,7 +16,7 @@ SUDO := $(shell [ "$$(id -u)" = 0 ] || echo sudo)
 STAMP := $(BUILD)/.deps-ok
 
 .PHONY: deps configure build test demo bench clean rib-tension pullout direct-shear shear-run \
-  aperture-extension triaxial triaxial-run pullout-ballast pullout-ballast-seeds direct-shear-seeds diagnose-demo diagnose-shear-proof
+  aperture-extension triaxial triaxial-run triaxial-strength pullout-ballast pullout-ballast-seeds direct-shear-seeds diagnose-demo diagnose-shear-proof
 
 # Laboratory tests (docs/protocols.md). SIZE=small (default, minutes) or paper (seed dimensions).
 SIZE      ?= small
@@ -304,7 +304,17 @@ $(OUT)/triaxial/none/report.csv: $(OUT)/triaxial/inputs.stamp
 $(OUT)/triaxial/grid/report.csv: $(OUT)/triaxial/inputs.stamp
 	@$(MAKE) --no-print-directory triaxial-run RUN=$(OUT)/triaxial/grid
 
-# One triaxial run (used by the two rules above).
+# Monotonic triaxial on the same specimens (their strength: peak deviator, friction angle), both
+# as independent jobs under make -j.
+triaxial-strength: $(OUT)/triaxial-strength/none/report.csv $(OUT)/triaxial-strength/grid/report.csv
+	@POSTPROC=$(BUILD)/postproc/postproc examples/06-triaxial/strength.sh $(OUT)/triaxial-strength
+
+$(OUT)/triaxial-strength/none/report.csv: $(OUT)/triaxial/inputs.stamp
+	@$(MAKE) --no-print-directory triaxial-run RUN=$(OUT)/triaxial-strength/none EXTRA="--set protocol.grid=none --set protocol.loading=monotonic"
+$(OUT)/triaxial-strength/grid/report.csv: $(OUT)/triaxial/inputs.stamp
+	@$(MAKE) --no-print-directory triaxial-run RUN=$(OUT)/triaxial-strength/grid EXTRA="--set protocol.loading=monotonic"
+
+# One triaxial run (used by the rules above).
 triaxial-run:
 	@mkdir -p $(RUN)
 	$(BUILD)/solver/solver $(TRI_SIZE_$(SIZE)) -o $(RUN)/run.h5 -q --threads $(TRI_THREADS) \

@@ -47,7 +47,9 @@ void declare_triaxial(ParamSet& p) {
   p.choice("loading", "cyclic", {"cyclic", "monotonic"},
            "cyclic: the haversine deviator pulses (seed 004); monotonic: the platen moves down at axial_rate to "
            "axial_strain under the same confinement (the strength test a clump model is calibrated to)");
-  p.real("axial_rate", "10", Dim::Length, "mm", 0, kInf, true, "monotonic loading: platen speed after the ramp, mm/s");
+  p.real("axial_rate", "2.5", Dim::Length, "mm", 0, kInf, true,
+         "monotonic loading: platen speed after the ramp, mm/s (the small example: 2.5 mm/s is quasi-static, "
+         "docs/validation.md)");
   p.real("axial_ramp", "0.5", Dim::Length, "mm", 0, kInf, false,
          "monotonic loading: the platen speed rises linearly from zero over this displacement");
   p.real("axial_strain", "0.08", Dim::None, "", 0, 0.5, true, "monotonic loading: the test ends at this axial strain");
@@ -283,6 +285,30 @@ void build_triaxial(Setup& st, const Scene& sc) {
     };
     st.stages.push_back(cy);
   }
+  // From the confinement on the membrane spans the specimen's height, base to platen: its
+  // layers share the platen's height equally, as a membrane fixed to both platens does (rigid
+  // segments of a fixed height would leave the top layer above a settled platen, with the
+  // top of the specimen held by part of it or by none).
+  const double nlayers = static_cast<double>(ms.layers);
+  auto fit_membrane = [=](Setup& s) {
+    const double hl = s.engine.walls[top].point.z / nlayers;
+    for (size_t w = mem0; w < mem1; ++w) {
+      Wall& m = s.engine.walls[w];
+      m.point.z = (static_cast<double>((w - mem0) / static_cast<size_t>(ms.segments)) + 0.5) * hl;
+      m.half_v = 0.5 * hl;
+      m.servo_area = 4 * m.half_u * m.half_v;
+    }
+  };
+  for (size_t k = 0; k < st.stages.size(); ++k)
+    if (st.stages[k].name == "confine")
+      for (size_t j = k; j < st.stages.size(); ++j) {
+        auto own = st.stages[j].control;
+        st.stages[j].control = [=](Setup& s, double t) {
+          fit_membrane(s);
+          if (own)
+            own(s, t);
+        };
+      }
   report_set(st.report, "triaxial.reinforced [-]", g >= 0 ? 1 : 0);
 
   st.extra_series = {"triaxial.settlement [m]", "triaxial.axial_strain [-]", "triaxial.deviator [Pa]",
