@@ -44,6 +44,19 @@ cycles = 2
   return path.string();
 }
 
+std::string state_of(const std::string& name) { return (cli_dir() / (name + ".state")).string(); }
+
+// The reduced specimen NAME prepared and saved after its confinement (state_of(NAME)); the scene's path.
+std::string confined(const std::string& name, const std::string& extra) {
+  const auto grid = preset_grid("seed004-rect46x64", "tri_grid.h5", "3", "2");
+  const auto scene = triaxial_scene(name + ".toml", grid, ball_library(), extra);
+  const Run r = solver(scene + " -q -o " + (cli_dir() / (name + "_prep.h5")).string() + " --set run.save_state=" +
+                       state_of(name) + " --set run.save_state_after=confine");
+  INFO(r.err);
+  REQUIRE(r.code == 0);
+  return scene;
+}
+
 } // namespace
 
 TEST_CASE("triaxial, reduced: confinement, two load cycles, settlement per cycle, with and without a grid", "[verification][protocol]") {
@@ -88,17 +101,12 @@ TEST_CASE("triaxial, reduced: confinement, two load cycles, settlement per cycle
 
 TEST_CASE("triaxial, monotonic: the platen at a constant rate under the confinement; peak deviator, friction angle, "
           "volumetric strain; one prepared specimen at two rates", "[verification][protocol]") {
-  const auto grid = preset_grid("seed004-rect46x64", "tri_grid.h5", "3", "2");
-  const auto scene = triaxial_scene("tri_m.toml", grid, ball_library(),
-                                    "grid = \"none\"\nloading = \"monotonic\"\naxial_rate = \"2.5 mm\"\n"
-                                    "axial_strain = 0.04\n");
-  const auto state = (cli_dir() / "tri_m.state").string();
-  Run r = solver(scene + " -q -o " + (cli_dir() / "tri_m_prep.h5").string() + " --set run.save_state=" + state +
-                 " --set run.save_state_after=confine");
-  INFO(r.err);
-  REQUIRE(r.code == 0);
+  const auto scene = confined("tri_m", "grid = \"none\"\nloading = \"monotonic\"\naxial_rate = \"2.5 mm\"\n"
+                                        "axial_strain = 0.04\n");
+  const auto state = state_of("tri_m");
   const auto out = (cli_dir() / "tri_mono_run.h5").string();
-  r = solver(scene + " -q -o " + out + " --set run.start_from=" + state);
+  Run r = solver(scene + " -q -o " + out + " --set run.start_from=" + state);
+  INFO(r.err);
   REQUIRE(r.code == 0);
   const auto stage = column(out, "stage [-]");
   CHECK(stage.back() == 6); // 5 preparation stages, confine, compress: no cycles
@@ -153,6 +161,38 @@ TEST_CASE("triaxial, monotonic: the platen at a constant rate under the confinem
   CHECK(r.code != 0);
   CHECK_THAT(r.err, Contains("confining_stress"));
   CHECK_FALSE(fs::exists(bad));
+}
+
+TEST_CASE("triaxial, cyclic: one confined specimen loaded with another pulse; the loading's kind is the preparation's",
+          "[verification][protocol]") {
+  const auto scene = confined("tri_c", "grid = \"none\"\n");
+  const auto state = state_of("tri_c");
+  // The pulse's keys act from the first cycle on: another period and amplitude are allowed.
+  const auto out = (cli_dir() / "tri_c_slow.h5").string();
+  Run r = solver(scene + " -q -o " + out + " --set run.start_from=" + state +
+             " --set protocol.load_time=0.4s --set protocol.rest_time=0.2s --set protocol.deviator=80kPa");
+  REQUIRE(r.code == 0);
+  CHECK(report_value(out, "cycles.done [-]") == 2);
+  const auto t = column(out, "time [s]"), qt = column(out, "triaxial.deviator_target [Pa]");
+  const auto stage = column(out, "stage [-]");
+  double qtmax = 0, t0 = -1, t1 = 0;
+  for (size_t k = 0; k < qt.size(); ++k)
+    if (stage[k] >= 6) {
+      qtmax = std::max(qtmax, qt[k]);
+      t0 = t0 < 0 ? t[k] : t0;
+      t1 = t[k];
+    }
+  CHECK(qtmax == Approx(80e3).epsilon(0.02));
+  CHECK(t1 - t0 == Approx(2 * 0.6).margin(0.03)); // two cycles of 0.4 + 0.2 s, not of the scene's 0.2 + 0.1 s
+  // The number of cycles or the kind of loading changes the stages: refused, nothing written.
+  const auto bad = (cli_dir() / "tri_c_bad.h5").string();
+  for (const std::string set : {"protocol.cycles=3", "protocol.loading=monotonic"}) {
+    INFO(set);
+    r = solver(scene + " -q -o " + bad + " --set run.start_from=" + state + " --set " + set);
+    CHECK(r.code != 0);
+    CHECK_THAT(r.err, Contains(set.substr(9, set.find('=') - 9)) || Contains("stage"));
+    CHECK_FALSE(fs::exists(bad));
+  }
 }
 
 TEST_CASE("triaxial: particles wider than the radius, or a grid too small for the specimen, are refused", "[protocol][errors]") {
