@@ -99,8 +99,8 @@ TEST_CASE("triaxial, reduced: confinement, two load cycles, settlement per cycle
   }
 }
 
-TEST_CASE("triaxial, monotonic: the platen at a constant rate under the confinement; peak deviator, friction angle, "
-          "volumetric strain; one prepared specimen at two rates", "[verification][protocol]") {
+TEST_CASE("triaxial, monotonic: the platen at a constant rate under the confinement: peak deviator, friction angle, "
+          "volumetric strain, one prepared specimen at two rates", "[verification][protocol]") {
   const auto scene = confined("tri_m", "grid = \"none\"\nloading = \"monotonic\"\naxial_rate = \"2.5 mm\"\n"
                                         "axial_strain = 0.04\n");
   const auto state = state_of("tri_m");
@@ -163,7 +163,7 @@ TEST_CASE("triaxial, monotonic: the platen at a constant rate under the confinem
   CHECK_FALSE(fs::exists(bad));
 }
 
-TEST_CASE("triaxial, cyclic: one confined specimen loaded with another pulse; the loading's kind is the preparation's",
+TEST_CASE("triaxial, cyclic: one confined specimen loaded with another pulse, the loading's kind is the preparation's",
           "[verification][protocol]") {
   const auto scene = confined("tri_c", "grid = \"none\"\n");
   const auto state = state_of("tri_c");
