@@ -56,12 +56,6 @@ bool Placer::place_group(const std::vector<V4>& members, double bound, V4& centr
   return false;
 }
 
-V4 rotate(const std::array<double, 4>& q, const V4& v) {
-  const V4 u{q[1], q[2], q[3], 0};
-  const V4 t = 2.0 * cross(u, v);
-  return v + q[0] * t + cross(u, t);
-}
-
 long Placer::key(const V4& c) const { return key3(cx(c.x, lo_.x), cx(c.y, lo_.y), cx(c.z, lo_.z)); }
 long Placer::cx(double v, double l) const { return static_cast<long>(std::floor((v - l) / cell_)); }
 

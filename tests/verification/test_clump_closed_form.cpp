@@ -1,10 +1,15 @@
 // Rigid clumps: free rotation of an asymmetric body without damping conserves energy and
-// angular momentum; a clump dropped on a floor comes to rest on it with its mass unchanged.
+// angular momentum; a clump dropped on a floor comes to rest on it with its mass unchanged;
+// the integration over blocks of clumps gives each clump its one-clump step bit for bit.
 #include "../unit/cli_helpers.hpp"
 #include "solver_helpers.hpp"
+#include "interlock/solver/quaternion.hpp"
 #include "interlock/solver/setup.hpp"
 
 #include <catch2/catch.hpp>
+
+#include <algorithm>
+#include <random>
 
 using namespace vh;
 
@@ -153,4 +158,124 @@ TEST_CASE("a scene's clumps are placed interlocked, their members clear of each 
   CHECK(overlaps == 0);
   CHECK(lo >= 0);    // inside the box
   CHECK(hi <= 0.1);
+}
+
+namespace {
+// The step of one clump as the clump header states it, body by body (the reference for the
+// integration over blocks of clumps): loads summed over the members, local damping, leapfrog
+// translation, the angular momentum kicked, free rotation split 1, 2, 3, 2, 1, renormalised,
+// members placed.
+void one_clump_step(Particles& p, Clump& c, const V4& g, double dt, double alpha) {
+  V4 F{c.mass * g.x, c.mass * g.y, c.mass * g.z, 0}, T{};
+  for (size_t m = 0; m < c.member_id.size(); ++m) { // in member order, component by component
+    const int i = p.index_of[c.member_id[m]];
+    const double fx = p.force[i].x + p.fext[i].x, fy = p.force[i].y + p.fext[i].y, fz = p.force[i].z + p.fext[i].z;
+    const double dx = p.pos[i].x - c.x.x, dy = p.pos[i].y - c.x.y, dz = p.pos[i].z - c.x.z;
+    F.x += fx, F.y += fy, F.z += fz;
+    T.x += dy * fz - dz * fy, T.y += dz * fx - dx * fz, T.z += dx * fy - dy * fx;
+    T.x += p.torque[i].x, T.y += p.torque[i].y, T.z += p.torque[i].z;
+  }
+  auto damp = [&](double f, double v) { return f - alpha * std::abs(f) * (v > 0 ? 1.0 : v < 0 ? -1.0 : 0.0); };
+  const V4 w0 = c.omega();
+  F = {damp(F.x, c.v.x), damp(F.y, c.v.y), damp(F.z, c.v.z), 0};
+  T = {damp(T.x, w0.x), damp(T.y, w0.y), damp(T.z, w0.z), 0};
+  c.v = c.v + (dt / c.mass) * F;
+  c.x = c.x + dt * c.v;
+  c.L = c.L + dt * T;
+  V4 pi = rotate_inv(c.q, c.L);
+  const double I[3] = {c.inertia.x, c.inertia.y, c.inertia.z};
+  for (const auto& [k, h] : {std::pair{0, dt / 2}, {1, dt / 2}, {2, dt}, {1, dt / 2}, {0, dt / 2}}) {
+    double* pc[3] = {&pi.x, &pi.y, &pi.z};
+    const double th = h * *pc[k] / I[k], sh = std::sin(th / 2), ch = std::cos(th / 2);
+    const double cs = 1 - 2 * sh * sh, sn = 2 * sh * ch;
+    const int a = (k + 1) % 3, b = (k + 2) % 3; // the plane turned: (y, z), (z, x), (x, y)
+    const double pa = *pc[a], pb = *pc[b];
+    // About x: (y, z) -> (c y + s z, -s y + c z); about y: (x, z) -> (c x - s z, s x + c z).
+    if (k == 1) {
+      *pc[b] = cs * pb - sn * pa;
+      *pc[a] = sn * pb + cs * pa;
+    } else {
+      *pc[a] = cs * pa + sn * pb;
+      *pc[b] = -sn * pa + cs * pb;
+    }
+    Quat r{ch, 0, 0, 0}, q = c.q;
+    r[k + 1] = sh;
+    multiply_components(q[0], q[1], q[2], q[3], r[0], r[1], r[2], r[3], c.q[0], c.q[1], c.q[2], c.q[3]);
+  }
+  const double n = std::sqrt(c.q[0] * c.q[0] + c.q[1] * c.q[1] + c.q[2] * c.q[2] + c.q[3] * c.q[3]);
+  for (double& x : c.q)
+    x /= n;
+  c.L = rotate(c.q, pi);
+  const V4 w = rotate(c.q, {pi.x / c.inertia.x, pi.y / c.inertia.y, pi.z / c.inertia.z, 0});
+  for (size_t m = 0; m < c.member_id.size(); ++m) {
+    const int i = p.index_of[c.member_id[m]];
+    const V4 r = rotate(c.q, c.member_body[m]);
+    p.pos[i] = {c.x.x + r.x, c.x.y + r.y, c.x.z + r.z, p.pos[i].w};
+    p.vel[i] = {c.v.x + (w.y * r.z - w.z * r.y), c.v.y + (w.z * r.x - w.x * r.z), c.v.z + (w.x * r.y - w.y * r.x),
+                p.vel[i].w};
+    p.omega[i] = {w.x, w.y, w.z, p.omega[i].w};
+    p.rot[i] = {p.rot[i].x + dt * w.x, p.rot[i].y + dt * w.y, p.rot[i].z + dt * w.z, p.rot[i].w};
+  }
+}
+
+bool same_bits(const V4& a, const V4& b) { return a.x == b.x && a.y == b.y && a.z == b.z && a.w == b.w; }
+} // namespace
+
+TEST_CASE("clumps integrated in blocks step each clump as one clump alone, on any thread count",
+          "[verification][clump]") {
+  // 150 clumps of one to ten members (two full blocks and a part), tumbling, loaded at random,
+  // visited in a shuffled order; then stepped by the reference one at a time.
+  std::mt19937_64 rng(7);
+  std::uniform_real_distribution<double> u(-1, 1);
+  Particles p;
+  std::vector<Clump> clumps;
+  for (int c = 0; c < 150; ++c) {
+    interlock::ClumpTemplate t;
+    t.name = "c";
+    for (int m = 0; m <= c % 10; ++m)
+      t.spheres.push_back({0.003 * u(rng), 0.003 * u(rng), 0.002 * u(rng), 0.001 + 0.0005 * (u(rng) + 1)});
+    t.volume = 1e-7 * (1 + c % 10);
+    t.principal_moments = {t.volume * 1e-6 * (1.5 + u(rng)), t.volume * 2e-6 * (1.5 + u(rng)),
+                           t.volume * 3e-6 * (1.5 + u(rng))};
+    Quat q{u(rng), u(rng), u(rng), u(rng)};
+    const double n = std::sqrt(q[0] * q[0] + q[1] * q[1] + q[2] * q[2] + q[3] * q[3]);
+    for (double& x : q)
+      x /= n;
+    add_clump(p, clumps, t, 2650, {0.1 * u(rng), 0.1 * u(rng), 0.1 * u(rng), 0}, q, 0);
+    clumps.back().v = {u(rng), u(rng), u(rng), 0};
+    clumps.back().L = {1e-7 * u(rng), 1e-7 * u(rng), c % 7 == 0 ? 0.0 : 1e-7 * u(rng), 0};
+  }
+  for (size_t i = 0; i < p.size(); ++i) {
+    p.force[i] = {u(rng), u(rng), u(rng), 0};
+    p.torque[i] = {1e-3 * u(rng), 1e-3 * u(rng), 1e-3 * u(rng), 0};
+    p.fext[i] = i % 5 == 0 ? V4{0.1 * u(rng), 0, 0, 0} : V4{};
+  }
+  std::vector<std::int32_t> order(clumps.size());
+  for (size_t c = 0; c < order.size(); ++c)
+    order[c] = static_cast<std::int32_t>(c);
+  std::shuffle(order.begin(), order.end(), rng);
+  const V4 g{0, 0, -9.81, 0};
+  const double dt = 1e-5;
+  for (const double alpha : {0.0, 0.7}) {
+    Particles ref = p;
+    std::vector<Clump> ref_clumps = clumps;
+    for (auto& c : ref_clumps)
+      one_clump_step(ref, c, g, dt, alpha);
+    for (const int threads : {1, 3}) {
+      Particles q = p;
+      std::vector<Clump> cl = clumps;
+      integrate_clumps(q, cl, order, g, dt, alpha, threads);
+      int differ = 0;
+      for (size_t c = 0; c < cl.size(); ++c)
+        differ += !(same_bits(cl[c].x, ref_clumps[c].x) && same_bits(cl[c].v, ref_clumps[c].v) &&
+                    cl[c].L.x == ref_clumps[c].L.x && cl[c].L.y == ref_clumps[c].L.y &&
+                    cl[c].L.z == ref_clumps[c].L.z && cl[c].q == ref_clumps[c].q);
+      for (size_t i = 0; i < q.size(); ++i)
+        differ += !(same_bits(q.pos[i], ref.pos[i]) && same_bits(q.vel[i], ref.vel[i]) &&
+                    same_bits(q.omega[i], ref.omega[i]) && same_bits(q.rot[i], ref.rot[i]));
+      INFO("alpha " << alpha << ", threads " << threads);
+      CHECK(differ == 0);
+      CHECK(cl[0].x.x != clumps[0].x.x); // it moved
+    }
+  }
 }

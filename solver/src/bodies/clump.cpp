@@ -1,5 +1,7 @@
 #include "interlock/solver/bodies/clump.hpp"
 
+#include "interlock/solver/quaternion.hpp"
+
 #include <algorithm>
 #include <cmath>
 #include <utility>
@@ -7,62 +9,23 @@
 namespace interlock::solver {
 namespace {
 
-using Q = std::array<double, 4>;
-
-Q mul(const Q& a, const Q& b) {
-  return {a[0] * b[0] - a[1] * b[1] - a[2] * b[2] - a[3] * b[3],
-          a[0] * b[1] + a[1] * b[0] + a[2] * b[3] - a[3] * b[2],
-          a[0] * b[2] - a[1] * b[3] + a[2] * b[0] + a[3] * b[1],
-          a[0] * b[3] + a[1] * b[2] - a[2] * b[1] + a[3] * b[0]};
-}
-
-V4 rotate(const Q& q, const V4& v) { // q v q*
-  const V4 u{q[1], q[2], q[3], 0};
-  const V4 t = 2.0 * cross(u, v);
-  return v + q[0] * t + cross(u, t);
-}
-
-V4 rotate_inv(const Q& q, const V4& v) { return rotate({q[0], -q[1], -q[2], -q[3]}, v); }
-
-double comp(const V4& v, int k) { return k == 0 ? v.x : k == 1 ? v.y : v.z; }
-
-// Exact free rotation about body axis k for time h: the body turns by theta = h pi_k / I_k,
-// the body-frame momentum pi turns by -theta about the same axis.
-void axis_flow(Q& q, V4& pi, const V4& I, int k, double h) {
-  const double th = h * comp(pi, k) / comp(I, k);
-  // One sine and cosine of the half angle give the quaternion and the full angle's.
-  const double sh = std::sin(th / 2), ch = std::cos(th / 2);
-  const double c = 1 - 2 * sh * sh, s = 2 * sh * ch;
-  Q r{ch, 0, 0, 0};
-  if (k == 0) {
-    r[1] = sh;
-    pi = {pi.x, c * pi.y + s * pi.z, -s * pi.y + c * pi.z, 0};
-  } else if (k == 1) {
-    r[2] = sh;
-    pi = {c * pi.x - s * pi.z, pi.y, s * pi.x + c * pi.z, 0};
-  } else {
-    r[3] = sh;
-    pi = {c * pi.x + s * pi.y, -s * pi.x + c * pi.y, pi.z, 0};
-  }
-  q = mul(q, r);
-}
-
 double damp(double f, double v, double a) {
   return f - a * std::abs(f) * (v > 0 ? 1.0 : v < 0 ? -1.0 : 0.0);
 }
 
+// Member i at the world-frame offset r from its body (centroid x, velocity v, angular velocity w).
+void place_member(Particles& p, int i, const V4& x, const V4& v, const V4& w, const V4& r) {
+  p.pos[i] = {x.x + r.x, x.y + r.y, x.z + r.z, p.pos[i].w};
+  const double iv = p.vel[i].w, iw = p.omega[i].w;
+  p.vel[i] = v + cross(w, r);
+  p.vel[i].w = iv;
+  p.omega[i] = {w.x, w.y, w.z, iw};
+}
+
 // The members from the body state, with the body's angular velocity w.
 void place(Particles& p, const Clump& c, const V4& w) {
-  for (size_t m = 0; m < c.member_id.size(); ++m) {
-    const int i = p.index_of[c.member_id[m]];
-    const V4 r = rotate(c.q, c.member_body[m]);
-    const double rad = p.pos[i].w;
-    p.pos[i] = {c.x.x + r.x, c.x.y + r.y, c.x.z + r.z, rad};
-    const double iv = p.vel[i].w, iw = p.omega[i].w;
-    p.vel[i] = c.v + cross(w, r);
-    p.vel[i].w = iv;
-    p.omega[i] = {w.x, w.y, w.z, iw};
-  }
+  for (size_t m = 0; m < c.member_id.size(); ++m)
+    place_member(p, p.index_of[c.member_id[m]], c.x, c.v, w, rotate(c.q, c.member_body[m]));
 }
 
 } // namespace
@@ -113,45 +76,192 @@ std::vector<std::int32_t> clump_memory_order(const Particles& p, const std::vect
   return order;
 }
 
-void integrate_clumps(Particles& p, std::vector<Clump>& clumps, const std::vector<std::int32_t>& order,
-                      const V4& g, double dt, double alpha, int threads) {
-  // Each clump reads its members' forces and writes only its own members: independent.
-  const long nc = static_cast<long>(clumps.size());
-  const bool ordered = order.size() == clumps.size();
-#pragma omp parallel for num_threads(threads) schedule(static)
-  for (long k = 0; k < nc; ++k) {
-    auto& c = clumps[ordered ? order[k] : k];
+namespace {
+
+constexpr int kLanes = 64; // clumps a block
+
+// A block of clumps' body state as arrays, one lane a clump: the integration's arithmetic runs
+// over the lanes as vector loops, each lane doing the one-body operations in their order (no
+// fused multiply-adds), so the numbers are those of one clump at a time.
+struct ClumpLanes {
+  int n = 0;
+  alignas(64) double m[kLanes], ix[kLanes], iy[kLanes], iz[kLanes];
+  alignas(64) double x[kLanes], y[kLanes], z[kLanes], vx[kLanes], vy[kLanes], vz[kLanes];
+  alignas(64) double lx[kLanes], ly[kLanes], lz[kLanes], q0[kLanes], q1[kLanes], q2[kLanes], q3[kLanes];
+  alignas(64) double fx[kLanes], fy[kLanes], fz[kLanes], tx[kLanes], ty[kLanes], tz[kLanes];
+  alignas(64) double px[kLanes], py[kLanes], pz[kLanes], wx[kLanes], wy[kLanes], wz[kLanes];
+  alignas(64) double th[kLanes], sh[kLanes], ch[kLanes];
+};
+
+// The members of a block as arrays: body-frame centre, their clump's lane, and the placed state.
+struct MemberLanes {
+  std::vector<int> lane, index;
+  std::vector<double> bx, by, bz, rx, ry, rz;
+  void resize(size_t n) {
+    for (auto* v : {&lane, &index})
+      v->resize(n);
+    for (auto* v : {&bx, &by, &bz, &rx, &ry, &rz})
+      v->resize(n);
+  }
+};
+
+// Free rotation about body axis K for time h (the clump header's splitting): the body turns by
+// theta = h pi_K / I_K, the body-frame momentum pi by -theta about the same axis. One sine and
+// cosine of the half angle give the quaternion and the full angle's; they are the library's,
+// lane by lane.
+template <int K>
+void axis_flow(ClumpLanes& b, double h) {
+  const int n = b.n;
+  const double* pk = K == 0 ? b.px : K == 1 ? b.py : b.pz;
+  const double* ik = K == 0 ? b.ix : K == 1 ? b.iy : b.iz;
+#pragma omp simd
+  for (int q = 0; q < n; ++q)
+    b.th[q] = h * pk[q] / ik[q];
+  for (int q = 0; q < n; ++q) {
+    b.sh[q] = std::sin(b.th[q] / 2);
+    b.ch[q] = std::cos(b.th[q] / 2);
+  }
+#pragma omp simd
+  for (int q = 0; q < n; ++q) {
+    const double sh = b.sh[q], ch = b.ch[q];
+    const double c = 1 - 2 * sh * sh, s = 2 * sh * ch;
+    const double x = b.px[q], y = b.py[q], z = b.pz[q];
+    if constexpr (K == 0) {
+      b.py[q] = c * y + s * z;
+      b.pz[q] = -s * y + c * z;
+    } else if constexpr (K == 1) {
+      b.px[q] = c * x - s * z;
+      b.pz[q] = s * x + c * z;
+    } else {
+      b.px[q] = c * x + s * y;
+      b.py[q] = -s * x + c * y;
+    }
+    multiply_components(b.q0[q], b.q1[q], b.q2[q], b.q3[q], ch, K == 0 ? sh : 0.0, K == 1 ? sh : 0.0,
+                        K == 2 ? sh : 0.0, b.q0[q], b.q1[q], b.q2[q], b.q3[q]);
+  }
+}
+
+// One block: the bodies' loads from their members, the bodies integrated, the members placed.
+void integrate_block(Particles& p, std::vector<Clump>& clumps, const std::int32_t* ids, int n, const V4& g,
+                     double dt, double alpha, ClumpLanes& b, MemberLanes& ml) {
+  b.n = n;
+  size_t members = 0;
+  for (int q = 0; q < n; ++q) {
+    // The clumps come in their members' memory order, not their own: fetch the records a few
+    // ahead, and the member lists of the next but one (its record fetched two lanes ago).
+    if (q + 4 < n) {
+      const char* a = reinterpret_cast<const char*>(&clumps[ids[q + 4]]);
+      for (size_t o = 0; o < sizeof(Clump); o += 64)
+        __builtin_prefetch(a + o);
+    }
+    if (q + 2 < n)
+      __builtin_prefetch(clumps[ids[q + 2]].member_id.data());
+    const Clump& c = clumps[ids[q]];
+    b.m[q] = c.mass, b.ix[q] = c.inertia.x, b.iy[q] = c.inertia.y, b.iz[q] = c.inertia.z;
+    b.x[q] = c.x.x, b.y[q] = c.x.y, b.z[q] = c.x.z, b.vx[q] = c.v.x, b.vy[q] = c.v.y, b.vz[q] = c.v.z;
+    b.lx[q] = c.L.x, b.ly[q] = c.L.y, b.lz[q] = c.L.z;
+    b.q0[q] = c.q[0], b.q1[q] = c.q[1], b.q2[q] = c.q[2], b.q3[q] = c.q[3];
+    // Forces on the members sum to the body; torques about its centroid.
     V4 F{c.mass * g.x, c.mass * g.y, c.mass * g.z, 0}, T{};
-    for (size_t m = 0; m < c.member_id.size(); ++m) {
-      const int i = p.index_of[c.member_id[m]];
+    for (const auto id : c.member_id) {
+      const int i = p.index_of[id];
       const V4 f = p.force[i] + p.fext[i];
       add(F, f);
       add(T, cross(p.pos[i] - c.x, f));
       add(T, p.torque[i]);
     }
-    if (alpha > 0) {
-      const V4 w = c.omega();
-      F = {damp(F.x, c.v.x, alpha), damp(F.y, c.v.y, alpha), damp(F.z, c.v.z, alpha), 0};
-      T = {damp(T.x, w.x, alpha), damp(T.y, w.y, alpha), damp(T.z, w.z, alpha), 0};
+    b.fx[q] = F.x, b.fy[q] = F.y, b.fz[q] = F.z, b.tx[q] = T.x, b.ty[q] = T.y, b.tz[q] = T.z;
+    members += c.member_id.size();
+  }
+  if (alpha > 0) { // local damping against the body's velocity and angular velocity
+#pragma omp simd
+    for (int q = 0; q < n; ++q) {
+      double ax, ay, az, wx, wy, wz;
+      rotate_components(b.q0[q], -b.q1[q], -b.q2[q], -b.q3[q], b.lx[q], b.ly[q], b.lz[q], ax, ay, az);
+      rotate_components(b.q0[q], b.q1[q], b.q2[q], b.q3[q], ax / b.ix[q], ay / b.iy[q], az / b.iz[q], wx, wy, wz);
+      b.fx[q] = damp(b.fx[q], b.vx[q], alpha), b.fy[q] = damp(b.fy[q], b.vy[q], alpha),
+      b.fz[q] = damp(b.fz[q], b.vz[q], alpha);
+      b.tx[q] = damp(b.tx[q], wx, alpha), b.ty[q] = damp(b.ty[q], wy, alpha), b.tz[q] = damp(b.tz[q], wz, alpha);
     }
-    c.v = c.v + (dt / c.mass) * F;
-    c.x = c.x + dt * c.v;
-    c.L = c.L + dt * T;
-    V4 pi = rotate_inv(c.q, c.L);
-    axis_flow(c.q, pi, c.inertia, 0, dt / 2);
-    axis_flow(c.q, pi, c.inertia, 1, dt / 2);
-    axis_flow(c.q, pi, c.inertia, 2, dt);
-    axis_flow(c.q, pi, c.inertia, 1, dt / 2);
-    axis_flow(c.q, pi, c.inertia, 0, dt / 2);
-    const double n = std::sqrt(c.q[0] * c.q[0] + c.q[1] * c.q[1] + c.q[2] * c.q[2] + c.q[3] * c.q[3]);
-    for (double& x : c.q)
-      x /= n;
-    c.L = rotate(c.q, pi);
-    const V4 w = rotate(c.q, {pi.x / c.inertia.x, pi.y / c.inertia.y, pi.z / c.inertia.z, 0});
-    place(p, c, w);
-    for (auto id : c.member_id) {
-      V4& r = p.rot[p.index_of[id]];
-      r.x += dt * w.x, r.y += dt * w.y, r.z += dt * w.z;
+  }
+#pragma omp simd
+  for (int q = 0; q < n; ++q) {
+    const double s = dt / b.m[q];
+    b.vx[q] = b.vx[q] + s * b.fx[q], b.vy[q] = b.vy[q] + s * b.fy[q], b.vz[q] = b.vz[q] + s * b.fz[q];
+    b.x[q] = b.x[q] + dt * b.vx[q], b.y[q] = b.y[q] + dt * b.vy[q], b.z[q] = b.z[q] + dt * b.vz[q];
+    b.lx[q] = b.lx[q] + dt * b.tx[q], b.ly[q] = b.ly[q] + dt * b.ty[q], b.lz[q] = b.lz[q] + dt * b.tz[q];
+    rotate_components(b.q0[q], -b.q1[q], -b.q2[q], -b.q3[q], b.lx[q], b.ly[q], b.lz[q], b.px[q], b.py[q], b.pz[q]);
+  }
+  axis_flow<0>(b, dt / 2);
+  axis_flow<1>(b, dt / 2);
+  axis_flow<2>(b, dt);
+  axis_flow<1>(b, dt / 2);
+  axis_flow<0>(b, dt / 2);
+#pragma omp simd
+  for (int q = 0; q < n; ++q) {
+    const double r = std::sqrt(b.q0[q] * b.q0[q] + b.q1[q] * b.q1[q] + b.q2[q] * b.q2[q] + b.q3[q] * b.q3[q]);
+    b.q0[q] /= r, b.q1[q] /= r, b.q2[q] /= r, b.q3[q] /= r;
+    rotate_components(b.q0[q], b.q1[q], b.q2[q], b.q3[q], b.px[q], b.py[q], b.pz[q], b.lx[q], b.ly[q], b.lz[q]);
+    rotate_components(b.q0[q], b.q1[q], b.q2[q], b.q3[q], b.px[q] / b.ix[q], b.py[q] / b.iy[q], b.pz[q] / b.iz[q],
+                      b.wx[q], b.wy[q], b.wz[q]);
+  }
+  // The members: their offsets rotated over all the block's members at once.
+  ml.resize(members);
+  size_t k = 0;
+  for (int q = 0; q < n; ++q) {
+    Clump& c = clumps[ids[q]];
+    c.x = {b.x[q], b.y[q], b.z[q], c.x.w};
+    c.v = {b.vx[q], b.vy[q], b.vz[q], c.v.w};
+    c.L = {b.lx[q], b.ly[q], b.lz[q], c.L.w};
+    c.q = {b.q0[q], b.q1[q], b.q2[q], b.q3[q]};
+    for (size_t m = 0; m < c.member_id.size(); ++m, ++k) {
+      ml.lane[k] = q;
+      ml.index[k] = p.index_of[c.member_id[m]];
+      ml.bx[k] = c.member_body[m].x, ml.by[k] = c.member_body[m].y, ml.bz[k] = c.member_body[m].z;
+    }
+  }
+  const int nm = static_cast<int>(members);
+  const int* lane = ml.lane.data();
+#pragma omp simd
+  for (int k = 0; k < nm; ++k) {
+    const int q = lane[k];
+    rotate_components(b.q0[q], b.q1[q], b.q2[q], b.q3[q], ml.bx[k], ml.by[k], ml.bz[k], ml.rx[k], ml.ry[k], ml.rz[k]);
+  }
+  for (int k = 0; k < nm; ++k) {
+    const int q = lane[k], i = ml.index[k];
+    const V4 w{b.wx[q], b.wy[q], b.wz[q], 0};
+    place_member(p, i, {b.x[q], b.y[q], b.z[q], 0}, {b.vx[q], b.vy[q], b.vz[q], 0}, w,
+                 {ml.rx[k], ml.ry[k], ml.rz[k], 0});
+    V4& a = p.rot[i];
+    a.x += dt * w.x, a.y += dt * w.y, a.z += dt * w.z;
+  }
+}
+
+} // namespace
+
+void integrate_clumps(Particles& p, std::vector<Clump>& clumps, const std::vector<std::int32_t>& order,
+                      const V4& g, double dt, double alpha, int threads) {
+  // Each clump reads its members' forces and writes only its own members: independent, so the
+  // blocks may run on any thread.
+  const long nc = static_cast<long>(clumps.size());
+  std::vector<std::int32_t> identity;
+  const std::int32_t* ids = order.data();
+  if (order.size() != clumps.size()) {
+    identity.resize(clumps.size());
+    for (long k = 0; k < nc; ++k)
+      identity[k] = static_cast<std::int32_t>(k);
+    ids = identity.data();
+  }
+  const long blocks = (nc + kLanes - 1) / kLanes;
+#pragma omp parallel num_threads(threads) if (threads > 1 && blocks > 1)
+  {
+    static thread_local ClumpLanes lanes;
+    static thread_local MemberLanes members;
+#pragma omp for schedule(static)
+    for (long k = 0; k < blocks; ++k) {
+      const long lo = k * kLanes;
+      integrate_block(p, clumps, ids + lo, static_cast<int>(std::min<long>(kLanes, nc - lo)), g, dt, alpha, lanes,
+                      members);
     }
   }
 }

@@ -241,7 +241,6 @@ void build_triaxial(Setup& st, const Scene& sc) {
     t.servo_gain = pg;
     t.servo_max_speed = pv;
   };
-  conf.control = [=](Setup& s, double) { s.engine.walls[top].servo_area = area(s); };
   conf.done = [=](const Setup& s) {
     return std::abs(axial(s) - sc_) < tol * sc_ && std::abs(radial(s) - sc_) < tol * sc_ &&
            s.engine.unbalanced_force_ratio() < k.ubf;
@@ -270,7 +269,6 @@ void build_triaxial(Setup& st, const Scene& sc) {
     cy.max_duration = tl + tr;
     cy.control = [=](Setup& s, double t) {
       s.engine.walls[top].servo_target = sc_ + target_q(t + s.engine.dt);
-      s.engine.walls[top].servo_area = area(s);
       const double dq = axial(s) - radial(s);
       if (dq > report_get(s.report, "cycles.peak_deviator [Pa]", -kInf))
         report_set(s.report, "cycles.peak_deviator [Pa]", dq);
@@ -288,7 +286,8 @@ void build_triaxial(Setup& st, const Scene& sc) {
   // From the confinement on the membrane spans the specimen's height, base to platen: its
   // layers share the platen's height equally, as a membrane fixed to both platens does (rigid
   // segments of a fixed height would leave the top layer above a settled platen, with the
-  // top of the specimen held by part of it or by none).
+  // top of the specimen held by part of it or by none); the platen's servo then acts on the
+  // membrane's cross-section.
   const double nlayers = static_cast<double>(ms.layers);
   auto fit_membrane = [=](Setup& s) {
     const double hl = s.engine.walls[top].point.z / nlayers;
@@ -305,6 +304,7 @@ void build_triaxial(Setup& st, const Scene& sc) {
         auto own = st.stages[j].control;
         st.stages[j].control = [=](Setup& s, double t) {
           fit_membrane(s);
+          s.engine.walls[top].servo_area = area(s);
           if (own)
             own(s, t);
         };

@@ -2,6 +2,7 @@
 // Placing bodies without overlap: rejection sampling of bounding spheres in a box with a cell
 // hash, random orientations, and clump templates scaled to a size.
 #include "interlock/core/clumps.hpp"
+#include "interlock/solver/quaternion.hpp"
 #include "interlock/solver/vec.hpp"
 
 #include <array>
@@ -43,7 +44,6 @@ private:
 };
 
 std::array<double, 4> random_quaternion(std::mt19937_64& rng); // uniform on the rotations
-V4 rotate(const std::array<double, 4>& q, const V4& v);          // q v q*
 double bounding_radius(const ClumpTemplate& t);                 // about the centroid
 double equivalent_diameter(const ClumpTemplate& t);             // (6 V_S / pi)^(1/3)
 ClumpTemplate scaled(const ClumpTemplate& t, double s);         // lengths x s (V x s^3, I x s^5)
