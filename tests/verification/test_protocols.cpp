@@ -4,6 +4,7 @@
 #include "../unit/cli_helpers.hpp"
 #include "protocol_helpers.hpp"
 #include "run_helpers.hpp"
+#include "interlock/solver/setup.hpp"
 
 #include <catch2/catch.hpp>
 #include <algorithm>
@@ -192,6 +193,41 @@ TEST_CASE("a preparation that cannot reach its density ends in one line and leav
   CHECK_FALSE(fs::exists(out + ".partial"));
   CHECK_FALSE(fs::exists(out + ".checkpoint"));
   CHECK_FALSE(fs::exists(vtk)); // its first frames were written, then removed with the folder
+}
+
+TEST_CASE("prep_mu_factor scales the aggregate's rolling resistance with its sliding friction while the layers are made",
+          "[protocol]") {
+  // The pullout's preparation with rolling resistance between the clumps: the deposition takes
+  // both coefficients down to prep_mu_factor of their own, the walls' removal brings both back.
+  const auto grid = preset_grid("seed000-biaxial65", "pull_grid_roll.h5", "1", "2", {{"clamp-length", "30"}, {"trim-transverse", "back"}});
+  std::string text;
+  {
+    std::ifstream in(pullout_scene("pull_roll.toml", grid, ball_library()));
+    std::stringstream ss;
+    ss << in.rdbuf();
+    text = ss.str();
+  }
+  const std::string mu = "mu = 0.55\n";
+  REQUIRE(text.find(mu) != std::string::npos);
+  text.replace(text.find(mu), mu.size(), mu + "rolling = \"elastic_plastic\"\nmu_r = 0.3\n");
+  using namespace interlock::solver;
+  Setup s = build_setup(parse_scene(text, "pull_roll.toml"));
+  const int am = s.material_id("agg", "test");
+  auto stage = [&](const std::string& name) -> Stage& {
+    for (auto& st : s.stages)
+      if (st.name == name)
+        return st;
+    FAIL("no stage " << name);
+    return s.stages.front();
+  };
+  CHECK(s.engine.table.get(am, am).mu_r == Approx(0.3));
+  stage("lower.deposit").enter(s);
+  CHECK(s.engine.table.get(am, am).mu == Approx(0.055));
+  CHECK(s.engine.table.get(am, am).mu_r == Approx(0.03));
+  CHECK(s.engine.table.get(am, am).rolling == 1);
+  stage("walls.removed").enter(s);
+  CHECK(s.engine.table.get(am, am).mu == Approx(0.55));
+  CHECK(s.engine.table.get(am, am).mu_r == Approx(0.3));
 }
 
 TEST_CASE("a compaction plate still on its way at the stage's time goes on down to its level", "[protocol]") {

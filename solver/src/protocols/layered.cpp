@@ -142,7 +142,7 @@ Wall rect_wall(const std::string& name, const V4& centre, const V4& normal, cons
 void add_layered_stages(Setup& st, const Layered& l, const SpecimenKeys& k,
                         std::shared_ptr<const ClumpLibrary> lib, const std::string& where) {
   const int am = st.material_id(k.agg_material, where);
-  const double mu = st.engine.table.get(am, am).mu;
+  const double mu = st.engine.table.get(am, am).mu, mu_r = st.engine.table.get(am, am).mu_r;
   const double rho_d = k.dry_density > 0 ? k.dry_density : 0.6 * k.solid_density;
   const double z_low = l.level - l.gap, z_up = l.level + l.gap;
   constexpr double pi = 3.14159265358979323846;
@@ -164,7 +164,7 @@ void add_layered_stages(Setup& st, const Layered& l, const SpecimenKeys& k,
     Wall& w = s.engine.walls[plate];
     w.active = true;
     w.point.z = r.top + 1e-3;
-    set_friction(s, am, mu * k.prep_mu_factor);
+    set_friction(s, am, mu * k.prep_mu_factor, mu_r * k.prep_mu_factor);
     s.retime(name);
   };
   V4 lo1 = l.lower_lo, hi1 = l.lower_hi, lo2 = l.upper_lo, hi2 = l.upper_hi;
@@ -218,7 +218,7 @@ void add_layered_stages(Setup& st, const Layered& l, const SpecimenKeys& k,
   s5.enter = [=](Setup& s) {
     for (size_t w : l.removed)
       s.engine.walls[w].active = false;
-    set_friction(s, am, mu);
+    set_friction(s, am, mu, mu_r);
     s.retime("walls.removed");
   };
   st.stages.push_back(s5);

@@ -53,8 +53,8 @@ void declare_specimen(ParamSet& p) {
   p.real("ubf", "0.05", Dim::None, "", 0, 1, true,
          "equilibrium: mean unbalanced force / mean contact force below this");
   p.real("prep_mu_factor", "1", Dim::None, "", 0, 1, false,
-         "aggregate friction during deposition and compaction, as a fraction of its own (PFC practice "
-         "to reach a dense state); restored afterwards");
+         "aggregate friction (sliding and rolling) during deposition and compaction, as a fraction of "
+         "its own (PFC practice to reach a dense state); restored afterwards");
   p.choice("protective_walls_off", "after_compaction", {"after_compaction", "before_compaction"},
            "in a two-layer specimen, when the walls around the interface go: after the upper layer's "
            "compaction (seed 002: both layers end flat at the walls) or before it (the compaction "
@@ -257,9 +257,10 @@ Stage compact(const std::string& name, size_t wall, double floor_z, double area,
   return s;
 }
 
-void set_friction(Setup& st, int material, double mu) {
+void set_friction(Setup& st, int material, double mu, double mu_r) {
   auto p = st.engine.table.get(material, material);
   p.mu = mu;
+  p.mu_r = mu_r;
   st.engine.table.set(material, material, p);
 }
 

@@ -74,7 +74,8 @@ void report_state_volume(Setup& st, const std::string& prefix, double height, do
                          double solid_density, double clump_volume = NAN);
 // The clumps' volume of the layers "lower" and "upper" in the report (NaN if either is unknown).
 double layers_clump_volume(const Report& r);
-// Sets the friction of a material with itself (preparation with reduced friction, PFC practice).
-void set_friction(Setup& st, int material, double mu);
+// Sets the sliding and rolling friction of a material with itself (preparation with reduced
+// friction, PFC practice).
+void set_friction(Setup& st, int material, double mu, double mu_r);
 
 } // namespace interlock::solver::prep
