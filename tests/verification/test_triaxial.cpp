@@ -195,6 +195,46 @@ TEST_CASE("triaxial, cyclic: one confined specimen loaded with another pulse, th
   }
 }
 
+TEST_CASE("triaxial, cyclic: a load-controlled platen applies the pulse as a force and follows it closer than the servo",
+          "[verification][protocol]") {
+  // The same confined specimen, its platen servoed with a low gain (as a stiff specimen caps it)
+  // or loaded by the target stress on the membrane's section: the measured deviator's peak.
+  const auto scene = confined("tri_L", "grid = \"none\"\n");
+  const auto state = state_of("tri_L");
+  auto peak = [&](const std::string& name, const std::string& sets) {
+    const auto out = (cli_dir() / (name + ".h5")).string();
+    const Run r = solver(scene + " -q -o " + out + " --set run.start_from=" + state + " " + sets);
+    INFO(r.err);
+    REQUIRE(r.code == 0);
+    CHECK(report_value(out, "cycles.done [-]") == 2);
+    CHECK(report_value(out, "cycle.2.settlement [m]") > 0);
+    const auto q = column(out, "triaxial.deviator [Pa]"), qt = column(out, "triaxial.deviator_target [Pa]");
+    const auto stage = column(out, "stage [-]");
+    double qmax = 0, qtmax = 0;
+    for (size_t k = 0; k < q.size(); ++k)
+      if (stage[k] >= 6) {
+        CHECK(std::isfinite(q[k]));
+        qmax = std::max(qmax, q[k]);
+        qtmax = std::max(qtmax, qt[k]);
+      }
+    CHECK(qtmax == Approx(100e3).epsilon(0.02)); // the target is logged for either platen
+    return qmax;
+  };
+  const double servo = peak("tri_L_servo", "");
+  const double load = peak("tri_L_load", "--set protocol.platen=load");
+  WARN("peak measured deviator against 100 kPa: servo " << servo << " Pa, load-controlled " << load << " Pa");
+  CHECK(load == Approx(100e3).epsilon(0.15));
+  CHECK(std::abs(load - 100e3) < std::abs(servo - 100e3));
+  // A platen too light for the step on its contacts: one line naming the key, nothing written.
+  const auto bad = (cli_dir() / "tri_L_bad.h5").string();
+  const Run r = solver(scene + " -q -o " + bad + " --set run.start_from=" + state +
+                       " --set protocol.platen=load --set protocol.platen_mass=1e-12");
+  CHECK(r.code != 0);
+  CHECK(lines(r.err) == 1);
+  CHECK_THAT(r.err, Contains("mass"));
+  CHECK_FALSE(fs::exists(bad));
+}
+
 TEST_CASE("triaxial: particles wider than the radius, or a grid too small for the specimen, are refused", "[protocol][errors]") {
   const auto lib = ball_library();
   const auto out = (cli_dir() / "tri_bad.h5").string();

@@ -55,6 +55,14 @@ void declare_triaxial(ParamSet& p) {
   p.real("axial_strain", "0.08", Dim::None, "", 0, 0.5, true, "monotonic loading: the test ends at this axial strain");
   p.real("peak_window", "0.003", Dim::None, "", 0, 0.5, false,
          "monotonic loading: the deviator is averaged over this much axial strain before its peak is taken");
+  p.choice("platen", "servo", {"servo", "load"},
+           "cyclic loading: servo: the platen servos to the confining stress plus the haversine (its gain "
+           "capped by its contacts' stiffness, so a fast pulse lags); load: the platen is loaded by that "
+           "stress on the membrane's cross-section as a force, a stress-controlled actuator, moving under "
+           "it and the specimen's push with platen_mass");
+  p.real("platen_mass", "3.5", Dim::None, "", 0, kInf, false,
+         "platen = load: the platen's mass, kg (3.5: a 150 mm steel platen 25 mm thick); the run's density "
+         "scaling multiplies it like the spheres'");
   p.real("platen_gain", "4e-6", Dim::None, "", 0, kInf, true, "top platen servo gain, m/s per Pa");
   p.real("platen_max_speed", "0.1", Dim::None, "", 0, kInf, true, "top platen servo speed limit, m/s");
   p.real("stress_tolerance", "0.05", Dim::None, "", 0, 1, true,
@@ -261,14 +269,23 @@ void build_triaxial(Setup& st, const Scene& sc) {
     add_compression(st, p, top, H, sc_, axial, radial, volume);
 
   const double q = p.get_real("deviator"), tl = p.get_real("load_time"), tr = p.get_real("rest_time");
+  const bool load_platen = p.get_text("platen") == "load";
+  const double platen_mass = p.get_real("platen_mass");
   const long n = monotonic ? 0 : p.get_int("cycles");
   auto target_q = [=](double t) { return t < tl ? 0.5 * q * (1 - std::cos(2 * kPi * t / tl)) : 0.0; };
   for (long c = 1; c <= n; ++c) {
     Stage cy;
     cy.name = fmt::format("cycle.{}", c);
     cy.max_duration = tl + tr;
+    if (load_platen && c == 1)
+      cy.enter = [=](Setup& s) {
+        make_dead_weight(s.engine.walls[top], sc_ * area(s), platen_mass, s.density_scaling);
+      };
     cy.control = [=](Setup& s, double t) {
-      s.engine.walls[top].servo_target = sc_ + target_q(t + s.engine.dt);
+      Wall& w = s.engine.walls[top];
+      w.servo_target = sc_ + target_q(t + s.engine.dt);
+      if (load_platen)
+        w.load = w.servo_target * area(s);
       const double dq = axial(s) - radial(s);
       if (dq > report_get(s.report, "cycles.peak_deviator [Pa]", -kInf))
         report_set(s.report, "cycles.peak_deviator [Pa]", dq);
@@ -320,7 +337,7 @@ void build_triaxial(Setup& st, const Scene& sc) {
     const bool cycling = std::isfinite(z0);
     const double set = cycling ? z0 - w.point.z : 0.0;
     const double done = report_get(s.report, "cycles.done [-]", 0);
-    const double target = w.active && w.servo ? w.servo_target - sc_ : 0.0;
+    const double target = w.active && (w.servo || w.dead_weight()) ? w.servo_target - sc_ : 0.0;
     const double v0 = report_get(s.report, "specimen.volume [m3]", 0);
     r.insert(r.end(), {set, cycling ? set / h0 : 0.0, w.active ? axial(s) - radial(s) : 0.0,
                        target, radial(s), cycling && !monotonic ? done + 1 : 0.0,
