@@ -60,6 +60,13 @@ EXT_SIZE_paper = --set run.density_scaling=1e2
 TRI_GRID = $(if $(filter command line,$(origin GRID)),$(GRID),seed004-rect46x64)
 CONFINING ?= 34.5
 TRI_THREADS ?= auto
+# The triaxial aggregate: clumps at this E_V, and further scene keys (TRI_SET="--set ..."); the
+# stronger, calibrated variant of docs/validation.md is TRI_EV=0.2 TRI_SET="$(TRI_STRONG)".
+TRI_EV ?= 0.3
+TRI_SET ?=
+TRI_INPUTS = $(OUT)/triaxial/inputs-ev$(TRI_EV).stamp
+TRI_STRONG = --set contact.agg.rolling=elastic_plastic --set contact.agg.mu_r=0.2 --set protocol.platen=load \
+  --set protocol.compact_cap=400kPa
 CYCLES_small = 12
 CYCLES_paper = 100
 TRI_SIZE_small = examples/06-triaxial/scene.toml
@@ -290,18 +297,19 @@ aperture-extension: build
 triaxial: $(OUT)/triaxial/none/report.csv $(OUT)/triaxial/grid/report.csv
 	@examples/06-triaxial/summary.sh $(OUT)/triaxial $(CYCLES_$(SIZE))
 
-$(OUT)/triaxial/inputs.stamp: | build
+$(TRI_INPUTS): | build
 	@[ -n "$(TRI_SIZE_$(SIZE))" ] || { echo "SIZE must be small or paper, not '$(SIZE)'"; exit 2; }
+	@rm -f $(OUT)/triaxial/inputs-ev*.stamp
 	@mkdir -p $(OUT)/triaxial
 	$(BUILD)/gridgen/gridgen --preset $(TRI_GRID) --apertures $(TRI_APERTURES_$(SIZE)) \
 	  -o $(OUT)/triaxial/grid.h5 --png $(OUT)/triaxial/grid.png -q
 	$(BUILD)/clumpgen/clumpgen synth --count 6 --seed 1 -o $(OUT)/triaxial/ballast -q
-	$(BUILD)/clumpgen/clumpgen $(OUT)/triaxial/ballast --ev 0.3 -o $(OUT)/triaxial/clumps.h5 -q
+	$(BUILD)/clumpgen/clumpgen $(OUT)/triaxial/ballast --ev $(TRI_EV) -o $(OUT)/triaxial/clumps.h5 -q
 	@touch $@
 
-$(OUT)/triaxial/none/report.csv: $(OUT)/triaxial/inputs.stamp
+$(OUT)/triaxial/none/report.csv: $(TRI_INPUTS)
 	@$(MAKE) --no-print-directory triaxial-run RUN=$(OUT)/triaxial/none EXTRA="--set protocol.grid=none"
-$(OUT)/triaxial/grid/report.csv: $(OUT)/triaxial/inputs.stamp
+$(OUT)/triaxial/grid/report.csv: $(TRI_INPUTS)
 	@$(MAKE) --no-print-directory triaxial-run RUN=$(OUT)/triaxial/grid
 
 # Monotonic triaxial on the same specimens (their strength: peak deviator, friction angle), both
@@ -309,9 +317,9 @@ $(OUT)/triaxial/grid/report.csv: $(OUT)/triaxial/inputs.stamp
 triaxial-strength: $(OUT)/triaxial-strength/none/report.csv $(OUT)/triaxial-strength/grid/report.csv
 	@POSTPROC=$(BUILD)/postproc/postproc examples/06-triaxial/strength.sh $(OUT)/triaxial-strength
 
-$(OUT)/triaxial-strength/none/report.csv: $(OUT)/triaxial/inputs.stamp
+$(OUT)/triaxial-strength/none/report.csv: $(TRI_INPUTS)
 	@$(MAKE) --no-print-directory triaxial-run RUN=$(OUT)/triaxial-strength/none EXTRA="--set protocol.grid=none --set protocol.loading=monotonic"
-$(OUT)/triaxial-strength/grid/report.csv: $(OUT)/triaxial/inputs.stamp
+$(OUT)/triaxial-strength/grid/report.csv: $(TRI_INPUTS)
 	@$(MAKE) --no-print-directory triaxial-run RUN=$(OUT)/triaxial-strength/grid EXTRA="--set protocol.loading=monotonic"
 
 # One triaxial run (used by the rules above).
@@ -319,7 +327,8 @@ triaxial-run:
 	@mkdir -p $(RUN)
 	$(BUILD)/solver/solver $(TRI_SIZE_$(SIZE)) -o $(RUN)/run.h5 -q --threads $(TRI_THREADS) \
 	  --set grid.g.file=$(OUT)/triaxial/grid.h5 --set protocol.library=$(OUT)/triaxial/clumps.h5 \
-	  --set protocol.confining_stress=$(CONFINING)kPa --set protocol.cycles=$(CYCLES_$(SIZE)) --set protocol.seed=$(SEED) $(EXTRA) --vtk $(RUN)/vtk
+	  --set protocol.confining_stress=$(CONFINING)kPa --set protocol.cycles=$(CYCLES_$(SIZE)) --set protocol.seed=$(SEED) $(EXTRA) \
+	  $(TRI_SET) --vtk $(RUN)/vtk
 	$(BUILD)/postproc/postproc curves $(RUN)/run.h5 --x time --y triaxial.settlement -o $(RUN) -q
 	$(BUILD)/postproc/postproc report $(RUN)/run.h5 -o $(RUN) -q
 
