@@ -61,8 +61,8 @@ void declare_triaxial(ParamSet& p) {
            "stress on the membrane's cross-section as a force, a stress-controlled actuator, moving under "
            "it and the specimen's push with platen_mass");
   p.real("platen_mass", "3.5", Dim::None, "", 0, kInf, false,
-         "platen = load: the platen's mass, kg (3.5: a 150 mm steel platen 25 mm thick); the run's density "
-         "scaling multiplies it like the spheres'");
+         "platen = load: the platen's mass, kg (3.5: a 150 mm steel platen 25 mm thick; 0: its confining "
+         "load's own, load / 9.81 m/s2); the run's density scaling multiplies it like the spheres'");
   p.real("platen_gain", "4e-6", Dim::None, "", 0, kInf, true, "top platen servo gain, m/s per Pa");
   p.real("platen_max_speed", "0.1", Dim::None, "", 0, kInf, true, "top platen servo speed limit, m/s");
   p.real("stress_tolerance", "0.05", Dim::None, "", 0, 1, true,
