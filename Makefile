@@ -16,7 +16,16 @@ SUDO := $(shell [ "$$(id -u)" = 0 ] || echo sudo)
 STAMP := $(BUILD)/.deps-ok
 
 .PHONY: deps configure build test demo bench clean rib-tension pullout direct-shear shear-run \
-  aperture-extension triaxial triaxial-run triaxial-strength pullout-ballast pullout-ballast-seeds direct-shear-seeds diagnose-demo diagnose-shear-proof
+  aperture-extension triaxial triaxial-run triaxial-strength pullout-ballast pullout-ballast-seeds direct-shear-seeds diagnose-demo diagnose-shear-proof \
+  FORCE
+
+# A pipeline's settings (grid, size, seed, scene keys) in OUT/<test>/settings.txt, rewritten only
+# when they differ: the pipeline's inputs depend on it, so `make pullout SEED=2` after `make
+# pullout` runs again, and a second `make pullout` finds nothing to do. Thread counts are not
+# settings (a run does not depend on them). Use: $(call keep_settings,FILE,VARIABLE) in a FORCE rule.
+keep_settings = mkdir -p $(dir $1) && printf '%s\n' '$(subst ','\'',$($2))' | cmp -s - $1 || \
+  printf '%s\n' '$(subst ','\'',$($2))' > $1
+FORCE:
 
 # Laboratory tests (docs/protocols.md). SIZE=small (default, minutes) or paper (seed dimensions).
 SIZE      ?= small
@@ -64,7 +73,7 @@ TRI_THREADS ?= auto
 # stronger, calibrated variant of docs/validation.md is TRI_EV=0.2 TRI_SET="$(TRI_STRONG)".
 TRI_EV ?= 0.3
 TRI_SET ?=
-TRI_INPUTS = $(OUT)/triaxial/inputs-ev$(TRI_EV).stamp
+TRI_INPUTS = $(OUT)/triaxial/inputs.stamp
 TRI_STRONG = --set contact.agg.rolling=elastic_plastic --set contact.agg.mu_r=0.2 --set protocol.platen=load \
   --set protocol.compact_cap=400kPa
 CYCLES_small = 12
@@ -100,6 +109,14 @@ BALLAST_GRID_small = --length 210 --width 190 --layers 1 --junction-extra 0
 BALLAST_GRID_paper = --length 480 --width 390
 RIB_SIZE_small = --set run.density_scaling=100
 RIB_SIZE_paper = --set run.density_scaling=1
+
+# What each pipeline's runs depend on (keep_settings, above).
+PULL_SETTINGS = SIZE=$(SIZE) GRID=$(GRID) SEED=$(SEED) $(PULL_SIZE_$(SIZE))
+SHEAR_SETTINGS = SIZE=$(SIZE) GRID=$(SHEAR_GRID) SEED=$(SEED) $(SHEAR_SIZE_$(SIZE)) $(SHEAR_BAND_$(SIZE))
+BALLAST_SETTINGS = SIZE=$(SIZE) SEED=$(SEED) $(BALLAST_SIZE_$(SIZE)) $(BALLAST_GRID_$(SIZE)) RATE=$(BALLAST_RATE) \
+  PULL=$(BALLAST_PULL) SETTLE=$(BALLAST_SETTLE) DENSE=$(BALLAST_DENSE) PMS=$(BALLAST_PMS)
+TRI_SETTINGS = SIZE=$(SIZE) GRID=$(TRI_GRID) SEED=$(SEED) EV=$(TRI_EV) CONFINING=$(CONFINING) \
+  CYCLES=$(CYCLES_$(SIZE)) $(TRI_SIZE_$(SIZE)) $(TRI_SET)
 
 deps: $(STAMP)
 $(STAMP):
@@ -180,7 +197,9 @@ diagnose-shear-proof: build $(OUT)/diagnose-shear/balls.h5
 pullout: $(foreach s,$(STRESSES),$(OUT)/pullout/$(s)kPa/report.csv)
 	@examples/03-pullout/summary.sh $(OUT)/pullout $(STRESSES)
 
-$(OUT)/pullout/inputs.stamp: | build
+$(OUT)/pullout/settings.txt: FORCE
+	@$(call keep_settings,$@,PULL_SETTINGS)
+$(OUT)/pullout/inputs.stamp: $(OUT)/pullout/settings.txt | build
 	@[ -n "$(PULL_SIZE_$(SIZE))" ] || { echo "SIZE must be small or paper, not '$(SIZE)'"; exit 2; }
 	@mkdir -p $(OUT)/pullout
 	$(BUILD)/gridgen/gridgen --preset $(GRID) --apertures $(PULL_APERTURES_$(SIZE)) --clamp-length 30 \
@@ -205,7 +224,9 @@ $(OUT)/pullout/%kPa/report.csv: $(OUT)/pullout/inputs.stamp
 direct-shear: $(foreach s,$(SHEAR_STRESSES),$(OUT)/direct-shear/soil-$(s)kPa/report.csv $(OUT)/direct-shear/grid-$(s)kPa/report.csv)
 	@examples/04-direct-shear/summary.sh $(OUT)/direct-shear $(SHEAR_STRESSES)
 
-$(OUT)/direct-shear/inputs.stamp: | build
+$(OUT)/direct-shear/settings.txt: FORCE
+	@$(call keep_settings,$@,SHEAR_SETTINGS)
+$(OUT)/direct-shear/inputs.stamp: $(OUT)/direct-shear/settings.txt | build
 	@[ -n "$(SHEAR_SIZE_$(SIZE))" ] || { echo "SIZE must be small or paper, not '$(SIZE)'"; exit 2; }
 	@mkdir -p $(OUT)/direct-shear
 	$(BUILD)/gridgen/gridgen --preset $(SHEAR_GRID) --apertures $(SHEAR_APERTURES_$(SIZE)) \
@@ -247,7 +268,9 @@ shear-run:
 pullout-ballast: $(foreach g,$(BALLAST_GRIDS),$(OUT)/pullout-ballast/$(g)/report.csv)
 	@examples/07-pullout-ballast/summary.sh $(OUT)/pullout-ballast $(BALLAST_GRIDS)
 
-$(OUT)/pullout-ballast/clumps.h5: | build
+$(OUT)/pullout-ballast/settings.txt: FORCE
+	@$(call keep_settings,$@,BALLAST_SETTINGS)
+$(OUT)/pullout-ballast/clumps.h5: $(OUT)/pullout-ballast/settings.txt | build
 	@[ -n "$(BALLAST_SIZE_$(SIZE))" ] || { echo "SIZE must be small or paper, not '$(SIZE)'"; exit 2; }
 	@mkdir -p $(OUT)/pullout-ballast
 	$(BUILD)/clumpgen/clumpgen synth --count 6 --seed 1 -o $(OUT)/pullout-ballast/ballast -q
@@ -297,9 +320,10 @@ aperture-extension: build
 triaxial: $(OUT)/triaxial/none/report.csv $(OUT)/triaxial/grid/report.csv
 	@examples/06-triaxial/summary.sh $(OUT)/triaxial $(CYCLES_$(SIZE))
 
-$(TRI_INPUTS): | build
+$(OUT)/triaxial/settings.txt: FORCE
+	@$(call keep_settings,$@,TRI_SETTINGS)
+$(TRI_INPUTS): $(OUT)/triaxial/settings.txt | build
 	@[ -n "$(TRI_SIZE_$(SIZE))" ] || { echo "SIZE must be small or paper, not '$(SIZE)'"; exit 2; }
-	@rm -f $(OUT)/triaxial/inputs-ev*.stamp
 	@mkdir -p $(OUT)/triaxial
 	$(BUILD)/gridgen/gridgen --preset $(TRI_GRID) --apertures $(TRI_APERTURES_$(SIZE)) \
 	  -o $(OUT)/triaxial/grid.h5 --png $(OUT)/triaxial/grid.png -q
