@@ -252,3 +252,36 @@ TEST_CASE("triaxial: particles wider than the radius, or a grid too small for th
   CHECK_THAT(r.err, Contains("loading") && Contains("sideways"));
   CHECK_FALSE(fs::exists(out));
 }
+
+TEST_CASE("triaxial: with the protective walls off before the upper compaction the mould still holds the pour",
+          "[protocol]") {
+  // A loose pour (porosity0 0.8: to 168 mm) stands above the membrane's 100 mm; the mould around
+  // it goes only with the walls' settling stage, so the upper compaction keeps every clump in the
+  // membrane's octagon (its corners at 60 mm / cos(pi / 8) = 64.9 mm) and reaches its target over
+  // the whole specimen (the interface slab included). Until 2026-12-18 the mould went with the
+  // protective walls and the plate pressed the pour out over the membrane's top.
+  const auto grid = preset_grid("seed004-rect46x64", "tri_grid.h5", "3", "2");
+  const auto out = (cli_dir() / "tri_walls_before.h5").string();
+  const Run r = solver(triaxial_scene("tri_wb.toml", grid, ball_library(), "protective_walls_off = \"before_compaction\"\n") +
+                       " -q -o " + out + " --set protocol.porosity0=0.8 --set run.save_state=" + state_of("tri_wb") +
+                       " --set run.save_state_after=upper.compact");
+  INFO(r.err);
+  REQUIRE(r.code == 0);
+  const auto f5 = interlock::H5File::open(out);
+  const std::string fr = last_frame(f5);
+  const auto pos = f5.read_f64(fr + "/spheres/position"), rad = f5.read_f64(fr + "/spheres/radius");
+  const auto body = f5.read_i32(fr + "/spheres/body");
+  double rmax = 0;
+  for (size_t i = 0; i < body.size(); ++i)
+    if (body[i] >= 0)
+      rmax = std::max(rmax, std::hypot(pos[3 * i], pos[3 * i + 1]) + rad[i]);
+  CHECK(rmax < 0.0654); // inside the octagon (0.5 mm for the overlaps against its segments)
+  // The plate came down from above the membrane: it starts the upper compaction (stage 3) on the pour.
+  const auto stage = column(out, "stage [-]"), zp = column(out, "wall.platen.z [m]");
+  size_t k = 0;
+  while (k < stage.size() && stage[k] < 3)
+    ++k;
+  REQUIRE(k < stage.size());
+  CHECK(zp[k] > 0.15);
+  CHECK(report_value(out, "upper.compact.target_reached [-]") == 1);
+}

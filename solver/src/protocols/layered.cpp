@@ -218,6 +218,8 @@ void add_layered_stages(Setup& st, const Layered& l, const SpecimenKeys& k,
   s5.enter = [=](Setup& s) {
     for (size_t w : l.removed)
       s.engine.walls[w].active = false;
+    for (size_t w : l.removed_after)
+      s.engine.walls[w].active = false;
     set_friction(s, am, mu, mu_r);
     s.retime("walls.removed");
   };

@@ -208,7 +208,7 @@ void build_triaxial(Setup& st, const Scene& sc) {
   lay.on_insert_on = {gfloor, prot};
   lay.removed = {lid, gfloor, prot};
   for (size_t w = mem1; w < mould1; ++w)
-    lay.removed.push_back(w);
+    lay.removed_after.push_back(w);
   prep::add_layered_stages(st, lay, k, std::make_shared<const ClumpLibrary>(read_clumps(k.library)), where);
 
   const double tol = p.get_real("stress_tolerance");

@@ -25,6 +25,8 @@ struct Layered {
   std::vector<size_t> on_insert_on;      // walls switched on then (the protective walls)
   std::vector<size_t> removed;           // walls switched off after the upper compaction (or before it:
                                          // SpecimenKeys::walls_off_before_compaction)
+  std::vector<size_t> removed_after;     // walls switched off after the upper compaction in either case
+                                         // (the triaxial's mould, which holds the pour above the membrane)
 };
 
 // Appends the stages lower.deposit, lower.compact, upper.deposit, upper.compact, walls.removed;
