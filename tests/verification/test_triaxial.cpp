@@ -285,3 +285,32 @@ TEST_CASE("triaxial: with the protective walls off before the upper compaction t
   CHECK(zp[k] > 0.15);
   CHECK(report_value(out, "upper.compact.target_reached [-]") == 1);
 }
+
+TEST_CASE("triaxial: load_mass_scaling gives the grid another mass from the first cycle on, in a run from the confined state",
+          "[protocol][state]") {
+  // The reduced reinforced specimen (the grid at mass scaling 2e4 in the preparation) confined
+  // and saved; cycled from there with the grid 10 and 100 times lighter: the step is set again as
+  // the first cycle starts, sqrt(10) shorter each time (the grid's spheres set it), and without the
+  // key it is not set again.
+  const auto scene = confined("tri_lm", "");
+  const auto state = state_of("tri_lm");
+  auto cycle = [&](const std::string& name, const std::string& sets) {
+    const auto o = (cli_dir() / name).string();
+    return std::pair{solver(scene + " -q -o " + o + " --set run.start_from=" + state + sets), o};
+  };
+  const auto [a, same] = cycle("tri_lm_same.h5", "");
+  const auto [b, mid] = cycle("tri_lm_mid.h5", " --set protocol.load_mass_scaling=2e3");
+  const auto [c, light] = cycle("tri_lm_light.h5", " --set protocol.load_mass_scaling=2e2");
+  INFO(a.err << b.err << c.err);
+  REQUIRE(a.code == 0);
+  REQUIRE(b.code == 0);
+  REQUIRE(c.code == 0);
+  CHECK_THAT(interlock::H5File::open(same).attr_text("/report", "names"), !Contains("cycle.1.dt [s]"));
+  CHECK(report_value(mid, "cycle.1.dt [s]") < 0.9 * report_value(mid, "walls.removed.dt [s]"));
+  CHECK(report_value(light, "cycle.1.dt [s]") == Approx(report_value(mid, "cycle.1.dt [s]") / std::sqrt(10.0)).epsilon(0.01));
+  for (const auto& o : {same, mid, light}) {
+    CHECK(report_value(o, "cycle.1.settlement [m]") > 0);
+    CHECK(report_value(o, "cycle.1.settlement [m]") < 0.02);
+  }
+  CHECK(report_value(light, "cycle.1.settlement [m]") != report_value(same, "cycle.1.settlement [m]"));
+}

@@ -63,6 +63,10 @@ void declare_triaxial(ParamSet& p) {
   p.real("platen_mass", "3.5", Dim::None, "", 0, kInf, false,
          "platen = load: the platen's mass, kg (3.5: a 150 mm steel platen 25 mm thick; 0: its confining "
          "load's own, load / 9.81 m/s2); the run's density scaling multiplies it like the spheres'");
+  p.real("load_mass_scaling", "0", Dim::None, "", 0, kInf, false,
+         "the grid material's mass scaling from the loading on (the first cycle or the compression; 0: keep "
+         "the scene's): a heavy grid speeds up the preparation, a light one keeps the pulses free of its "
+         "inertia");
   p.real("platen_gain", "4e-6", Dim::None, "", 0, kInf, true, "top platen servo gain, m/s per Pa");
   p.real("platen_max_speed", "0.1", Dim::None, "", 0, kInf, true, "top platen servo speed limit, m/s");
   p.real("stress_tolerance", "0.05", Dim::None, "", 0, 1, true,
@@ -326,6 +330,21 @@ void build_triaxial(Setup& st, const Scene& sc) {
             own(s, t);
         };
       }
+  // The grid takes its loading mass once, as the loading starts (a stage's enter runs once, also
+  // across a resume); the step follows it.
+  const double load_ms = p.get_real("load_mass_scaling");
+  if (g >= 0 && load_ms > 0) {
+    const int gm = st.material_id(st.grids[static_cast<size_t>(g)].material, where);
+    for (auto& stage : st.stages)
+      if (stage.name == "cycle.1" || stage.name == "compress") {
+        stage.enter = [=, inner = stage.enter, name = stage.name](Setup& s) {
+          s.set_mass_scaling(gm, load_ms);
+          s.retime(name);
+          if (inner)
+            inner(s);
+        };
+      }
+  }
   report_set(st.report, "triaxial.reinforced [-]", g >= 0 ? 1 : 0);
 
   st.extra_series = {"triaxial.settlement [m]", "triaxial.axial_strain [-]", "triaxial.deviator [Pa]",
