@@ -67,6 +67,10 @@ EXT_SIZE_small = --set run.density_scaling=1e4
 EXT_SIZE_paper = --set run.density_scaling=1e2
 # Triaxial: GRID on the command line applies; otherwise seed 004's rectangular grid. CONFINING in kPa.
 TRI_GRID = $(if $(filter command line,$(origin GRID)),$(GRID),seed004-rect46x64)
+# Sphere layers through the grid's ribs: 2 (seed 003's model) bends out of plane as a rib does,
+# a one-layer rib has a twelfth of its second moment and dishes in the specimen (docs/validation.md;
+# with 1 set material.grid.mass_scaling=2e4 in TRI_SET).
+TRI_LAYERS ?= 2
 CONFINING ?= 34.5
 TRI_THREADS ?= auto
 # The triaxial aggregate: clumps at this E_V, and further scene keys (TRI_SET="--set ..."); the
@@ -115,7 +119,7 @@ PULL_SETTINGS = SIZE=$(SIZE) GRID=$(GRID) SEED=$(SEED) $(PULL_SIZE_$(SIZE))
 SHEAR_SETTINGS = SIZE=$(SIZE) GRID=$(SHEAR_GRID) SEED=$(SEED) $(SHEAR_SIZE_$(SIZE)) $(SHEAR_BAND_$(SIZE))
 BALLAST_SETTINGS = SIZE=$(SIZE) SEED=$(SEED) $(BALLAST_SIZE_$(SIZE)) $(BALLAST_GRID_$(SIZE)) RATE=$(BALLAST_RATE) \
   PULL=$(BALLAST_PULL) SETTLE=$(BALLAST_SETTLE) DENSE=$(BALLAST_DENSE) PMS=$(BALLAST_PMS)
-TRI_SETTINGS = SIZE=$(SIZE) GRID=$(TRI_GRID) SEED=$(SEED) EV=$(TRI_EV) CONFINING=$(CONFINING) \
+TRI_SETTINGS = SIZE=$(SIZE) GRID=$(TRI_GRID) LAYERS=$(TRI_LAYERS) SEED=$(SEED) EV=$(TRI_EV) CONFINING=$(CONFINING) \
   CYCLES=$(CYCLES_$(SIZE)) $(TRI_SIZE_$(SIZE)) $(TRI_SET)
 
 deps: $(STAMP)
@@ -325,7 +329,7 @@ $(OUT)/triaxial/settings.txt: FORCE
 $(TRI_INPUTS): $(OUT)/triaxial/settings.txt | build
 	@[ -n "$(TRI_SIZE_$(SIZE))" ] || { echo "SIZE must be small or paper, not '$(SIZE)'"; exit 2; }
 	@mkdir -p $(OUT)/triaxial
-	$(BUILD)/gridgen/gridgen --preset $(TRI_GRID) --apertures $(TRI_APERTURES_$(SIZE)) \
+	$(BUILD)/gridgen/gridgen --preset $(TRI_GRID) --apertures $(TRI_APERTURES_$(SIZE)) --layers $(TRI_LAYERS) \
 	  -o $(OUT)/triaxial/grid.h5 --png $(OUT)/triaxial/grid.png -q
 	$(BUILD)/clumpgen/clumpgen synth --count 6 --seed 1 -o $(OUT)/triaxial/ballast -q
 	$(BUILD)/clumpgen/clumpgen $(OUT)/triaxial/ballast --ev $(TRI_EV) -o $(OUT)/triaxial/clumps.h5 -q
