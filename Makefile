@@ -80,7 +80,9 @@ TRI_SET ?=
 TRI_INPUTS = $(OUT)/triaxial/inputs.stamp
 TRI_STRONG = --set contact.agg.rolling=elastic_plastic --set contact.agg.mu_r=0.2 --set protocol.platen=load \
   --set protocol.compact_cap=400kPa
-CYCLES_small = 12
+# Ten cycles at SIZE=small keep `make -j2 triaxial` under 10 minutes with the grid lightened for
+# the loading (the scene's load_mass_scaling; twelve took 10 min 45 s).
+CYCLES_small = 10
 CYCLES_paper = 100
 TRI_SIZE_small = examples/06-triaxial/scene.toml
 TRI_SIZE_paper = examples/06-triaxial/scene.toml --set protocol.radius=152.5mm --set protocol.height=610mm \

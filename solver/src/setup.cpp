@@ -101,6 +101,23 @@ void Setup::set_mass_scaling(int material, double factor) {
   mass_scaling[material] = factor;
 }
 
+void Setup::rescale_material(int material, double factor, const std::string& stage) {
+  set_mass_scaling(material, factor);
+  retime(stage);
+  report_set(report, stage + ".inertia_ratio [-]", inertia_ratio(material));
+}
+
+double Setup::inertia_ratio(int material) const {
+  const Particles& p = engine.p;
+  double own = 0, rest = 0;
+  for (size_t i = 0; i < p.size(); ++i)
+    if (p.body[i] < 0 && p.vel[i].w > 0)
+      (p.material[i] == material ? own : rest) += 1.0 / p.vel[i].w;
+  for (const auto& c : engine.clumps)
+    rest += c.mass;
+  return rest > 0 ? own / rest : kInf;
+}
+
 namespace {
 // Grid materials: those of the [grid.*] sections; wall materials: those of [wall.*] and
 // [membrane.*] and the protocol's wall materials; the rest are aggregate (effects.hpp).

@@ -313,4 +313,11 @@ TEST_CASE("triaxial: load_mass_scaling gives the grid another mass from the firs
     CHECK(report_value(o, "cycle.1.settlement [m]") < 0.02);
   }
   CHECK(report_value(light, "cycle.1.settlement [m]") != report_value(same, "cycle.1.settlement [m]"));
+  // The grid's inertia against the aggregate's: reported at the confinement, and again as the
+  // grid takes its loading mass, a tenth and a hundredth of it.
+  const double r0 = report_value(same, "specimen.grid_inertia_ratio [-]");
+  CHECK(r0 > 0);
+  CHECK_THAT(interlock::H5File::open(same).attr_text("/report", "names"), !Contains("cycle.1.inertia_ratio [-]"));
+  CHECK(report_value(mid, "cycle.1.inertia_ratio [-]") == Approx(r0 / 10).epsilon(1e-9));
+  CHECK(report_value(light, "cycle.1.inertia_ratio [-]") == Approx(r0 / 100).epsilon(1e-9));
 }

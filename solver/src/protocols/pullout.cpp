@@ -130,8 +130,7 @@ void build_pullout(Setup& st, const Scene& sc) {
   // The grid takes its pull mass once (a stage's enter runs once, also across a resume).
   auto release = [=](Setup& s, const char* stage) {
     if (pull_ms > 0) {
-      s.set_mass_scaling(gm, pull_ms);
-      s.retime(stage);
+      s.rescale_material(gm, pull_ms, stage);
     }
   };
   const bool at_load = p.get_text("grid_release") == "load";

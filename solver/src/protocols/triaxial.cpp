@@ -140,6 +140,7 @@ void build_triaxial(Setup& st, const Scene& sc) {
   const std::string gname = p.get_text("grid");
   const bool reinforced = gname != "none" && !st.grids.empty();
   long g = -1;
+  int grid_material = -1;
   double hp = 0;
   V4 offset;
   if (reinforced) {
@@ -152,6 +153,7 @@ void build_triaxial(Setup& st, const Scene& sc) {
       const auto& x = gr.spec.spheres.pos[i];
       return std::hypot(x[0] + offset.x, x[1] + offset.y) + gr.spec.spheres.radius[i] < rc;
     });
+    grid_material = st.material_id(gr.material, where);
     if (gr.spec.spheres.size() == 0)
       fail(where, "grid_clearance", p.value_text("grid_clearance"), "the disc cut from the grid is empty");
     if (std::min(box.hi[0] - box.lo[0], box.hi[1] - box.lo[1]) < 2 * rc)
@@ -265,6 +267,8 @@ void build_triaxial(Setup& st, const Scene& sc) {
     report_set(s.report, "specimen.radial_stress [Pa]", radial(s));
     report_set(s.report, "cycles.platen_z0 [m]", z);
     report_set(s.report, "specimen.volume [m3]", volume(s));
+    if (grid_material >= 0) // a scaled grid's inertia against the aggregate's (docs/validation.md)
+      report_set(s.report, "specimen.grid_inertia_ratio [-]", s.inertia_ratio(grid_material));
   };
   st.stages.push_back(conf);
 
@@ -334,12 +338,11 @@ void build_triaxial(Setup& st, const Scene& sc) {
   // across a resume); the step follows it.
   const double load_ms = p.get_real("load_mass_scaling");
   if (g >= 0 && load_ms > 0) {
-    const int gm = st.material_id(st.grids[static_cast<size_t>(g)].material, where);
+    const int gm = grid_material;
     for (auto& stage : st.stages)
       if (stage.name == "cycle.1" || stage.name == "compress") {
         stage.enter = [=, inner = stage.enter, name = stage.name](Setup& s) {
-          s.set_mass_scaling(gm, load_ms);
-          s.retime(name);
+          s.rescale_material(gm, load_ms, name);
           if (inner)
             inner(s);
         };

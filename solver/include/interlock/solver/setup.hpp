@@ -73,6 +73,12 @@ struct Setup {
   // Changes the mass scaling of one material's free spheres (a grid) mid-run: inertia rescaled,
   // weight kept real; then call retime.
   void set_mass_scaling(int material, double factor);
+  // set_mass_scaling, retime, and the material's inertia against the rest in the report under
+  // `stage.inertia_ratio [-]` (inertia_ratio below).
+  void rescale_material(int material, double factor, const std::string& stage);
+  // The inertial (scaled) mass of one material's free spheres over that of every other moving
+  // body (clumps and free spheres): how much a scaled grid's inertia outweighs the aggregate's.
+  double inertia_ratio(int material) const;
   // Applies the scene's density scaling to the spheres and clumps added from `first_sphere`
   // and `first_clump` on.
   void scale_inertia(size_t first_sphere, size_t first_clump);
