@@ -141,7 +141,8 @@ void Engine::step() {
     const V4 d = w.point - w.point0;
     walls_moved |= dot(d, d) > 0.25 * nl.skin * nl.skin;
   }
-  if (walls_moved || nl.stale(p, ranges_) || bonds_seen_ != bonds_.size())
+  const bool known = moved_at_ == steps && clumps.empty() && nl.pos0_.size() == p.size();
+  if (walls_moved || (known ? moved_ : nl.stale(p, ranges_)) || bonds_seen_ != bonds_.size())
     rebuild();
   nl.balance(threads, ranges_);
   for (auto& w : walls) {
@@ -167,7 +168,7 @@ void Engine::step() {
       }
     }
     wall_forces(p, walls, table, dt, ranges_, buffers);
-    integrate_spheres(p, gravity, dt, alpha, ranges_);
+    moved_ = integrate_spheres(p, gravity, dt, alpha, ranges_, nl.pos0_.data(), 0.25 * nl.skin * nl.skin);
   }
   if (!clumps.empty())
     integrate_clumps(p, clumps, clump_order_, gravity, dt, alpha, threads);
@@ -187,6 +188,7 @@ void Engine::step() {
   }
   time += dt;
   ++steps;
+  moved_at_ = steps;
 }
 
 void Engine::team_step() {
@@ -200,6 +202,8 @@ void Engine::team_step() {
   wall_loads_open(walls, buffers);
   ranges_.busy.assign(nt, 0.0);
   ranges_.work.assign(nt, 0.0);
+  const double lim2 = 0.25 * nl.skin * nl.skin;
+  int moved = 0;
 #pragma omp parallel num_threads(nt)
   {
     if (omp_get_num_threads() != nt) { // a smaller team (nested, limited): one thread does all
@@ -207,7 +211,7 @@ void Engine::team_step() {
       {
         pairs.all();
         wall_loads(p, walls, table, dt, 0, static_cast<int>(p.size()), buffers);
-        integrate_range(p, gravity, dt, alpha, 0, static_cast<int>(p.size()));
+        moved = integrate_range(p, gravity, dt, alpha, 0, static_cast<int>(p.size()), nl.pos0_.data(), lim2);
       }
     } else {
       const int q = omp_get_thread_num();
@@ -216,9 +220,13 @@ void Engine::team_step() {
       wall_loads(p, walls, table, dt, cut[q], cut[q + 1], buffers);
       ranges_.record(q, omp_get_wtime() - t0, nl.start[cut[q + 1]] - nl.start[cut[q]]);
 #pragma omp barrier
-      integrate_range(p, gravity, dt, alpha, cut[q], cut[q + 1]);
+      if (integrate_range(p, gravity, dt, alpha, cut[q], cut[q + 1], nl.pos0_.data(), lim2)) {
+#pragma omp atomic write
+        moved = 1;
+      }
     }
   }
+  moved_ = moved != 0;
   wall_loads_sum(walls, buffers);
 }
 

@@ -2,6 +2,8 @@
 
 #include "simd_columns.hpp"
 
+#include <algorithm>
+
 namespace interlock::solver {
 namespace {
 
@@ -25,7 +27,8 @@ inline __m256d damp4(__m256d f, __m256d v, __m256d alpha) {
 
 // One sphere's step; a fixed or velocity-controlled sphere (inverse mass 0) moves at its set
 // velocity, a clump member is left to its clump.
-inline void integrate_one(Particles& p, int i, const V4& g, double dt, double alpha) {
+// Returns the squared distance from pos0[i] (0 without pos0).
+inline double integrate_one(Particles& p, int i, const V4& g, double dt, double alpha, const V4* pos0) {
   V4& v = p.vel[i];
   if (v.w == 0) {
     if (p.body[i] < 0) {
@@ -33,7 +36,10 @@ inline void integrate_one(Particles& p, int i, const V4& g, double dt, double al
       p.pos[i].y += dt * v.y;
       p.pos[i].z += dt * v.z;
     }
-    return;
+    if (!pos0)
+      return 0;
+    const V4 d = p.pos[i] - pos0[i];
+    return dot(d, d);
   }
   const double m = 1.0 / v.w;
 #if defined(__AVX2__)
@@ -51,9 +57,16 @@ inline void integrate_one(Particles& p, int i, const V4& g, double dt, double al
   vv = _mm256_add_pd(vv, _mm256_mul_pd(_mm256_mul_pd(dt4, f), _mm256_set1_pd(v.w)));
   ww = _mm256_add_pd(ww, _mm256_mul_pd(_mm256_mul_pd(dt4, t), _mm256_set1_pd(p.omega[i].w)));
   keep_w(v, vv);
-  keep_w(p.pos[i], _mm256_add_pd(load(p.pos[i]), _mm256_mul_pd(dt4, vv)));
+  const __m256d x0 = load(p.pos[i]);
+  const __m256d x1 = _mm256_blend_pd(_mm256_add_pd(x0, _mm256_mul_pd(dt4, vv)), x0, 0x8);
+  _mm256_store_pd(&p.pos[i].x, x1);
   keep_w(p.omega[i], ww);
   keep_w(p.rot[i], _mm256_add_pd(load(p.rot[i]), _mm256_mul_pd(dt4, ww)));
+  if (!pos0)
+    return 0;
+  const __m256d d = _mm256_sub_pd(x1, load(pos0[i])), d2 = _mm256_mul_pd(d, d); // w: 0 (the radius twice)
+  const __m128d h = _mm_add_pd(_mm256_castpd256_pd128(d2), _mm256_extractf128_pd(d2, 1));
+  return _mm_cvtsd_f64(_mm_add_sd(h, _mm_unpackhi_pd(h, h)));
 #else
   double fx = p.force[i].x + p.fext[i].x + m * g.x, fy = p.force[i].y + p.fext[i].y + m * g.y,
          fz = p.force[i].z + p.fext[i].z + m * g.z;
@@ -77,18 +90,33 @@ inline void integrate_one(Particles& p, int i, const V4& g, double dt, double al
   r.x += dt * w.x;
   r.y += dt * w.y;
   r.z += dt * w.z;
+  if (!pos0)
+    return 0;
+  const V4 d = x - pos0[i];
+  return dot(d, d);
 #endif
 }
 
 } // namespace
 
-void integrate_range(Particles& p, const V4& g, double dt, double alpha, int lo, int hi) {
+bool integrate_range(Particles& p, const V4& g, double dt, double alpha, int lo, int hi, const V4* pos0,
+                     double lim2) {
+  double far = 0;
   for (int i = lo; i < hi; ++i)
-    integrate_one(p, i, g, dt, alpha);
+    far = std::max(far, integrate_one(p, i, g, dt, alpha, pos0));
+  return far > lim2;
 }
 
-void integrate_spheres(Particles& p, const V4& g, double dt, double alpha, const ThreadRanges& r) {
-  on_ranges(r, static_cast<int>(p.size()), [&](int, int lo, int hi) { integrate_range(p, g, dt, alpha, lo, hi); });
+bool integrate_spheres(Particles& p, const V4& g, double dt, double alpha, const ThreadRanges& r, const V4* pos0,
+                       double lim2) {
+  int moved = 0;
+  on_ranges(r, static_cast<int>(p.size()), [&](int, int lo, int hi) {
+    if (integrate_range(p, g, dt, alpha, lo, hi, pos0, lim2)) {
+#pragma omp atomic write
+      moved = 1;
+    }
+  });
+  return moved != 0;
 }
 
 } // namespace interlock::solver

@@ -136,21 +136,21 @@ void NeighborList::build(const Particles& p, const std::function<bool(int, int)>
       members[fill[cof[i]]++] = static_cast<std::int32_t>(i);
   }
   // Rows in blocks, one per thread, each into its own arrays, then laid end to end in block
-  // order: the same list whatever the thread count.
+  // order: the same list whatever the thread count. The old list is read (histories) until
+  // every block is made; then each thread copies its block into place.
   const int nt = std::max(1, std::min(threads, static_cast<int>(n / 256) + 1));
-  struct Block {
-    std::vector<std::int32_t> j, count;
-    std::vector<V4> fs, mr;
-  };
-  std::vector<Block> blocks(nt);
-#pragma omp parallel num_threads(nt) if (nt > 1)
-  {
-    const int t = omp_get_thread_num();
-    // The step's ranges when they fit (each core reads the old rows it last wrote), else equal.
-    const bool same = ranges && ranges->threads() == nt && ranges->size() == static_cast<int>(n);
-    const size_t lo = same ? ranges->cut[t] : n * t / nt;
-    const size_t hi = same ? ranges->cut[t + 1] : n * (t + 1) / nt;
-    Block& b = blocks[t];
+  blocks_.resize(static_cast<size_t>(nt));
+  std::vector<size_t> first_entry(static_cast<size_t>(nt) + 1, 0);
+  // The step's ranges when they fit (each core reads the old rows it last wrote), else equal.
+  const bool same = ranges && ranges->threads() == nt && ranges->size() == static_cast<int>(n);
+  auto first = [&](int t) { return same ? static_cast<size_t>(ranges->cut[t]) : n * t / nt; };
+  auto make_rows = [&](int t) {
+    const size_t lo = first(t), hi = first(t + 1);
+    RowBlock& b = blocks_[t];
+    b.j.clear();
+    b.count.clear();
+    b.fs.clear();
+    b.mr.clear();
     std::vector<std::int32_t> row;
     for (size_t i = lo; i < hi; ++i) {
       const auto& q = p.pos[i];
@@ -184,25 +184,44 @@ void NeighborList::build(const Particles& p, const std::function<bool(int, int)>
       }
       b.count.push_back(static_cast<std::int32_t>(row.size()));
     }
-  }
-  // The first block becomes the list (with one thread: the whole list, not copied); the
-  // others follow it.
-  j.swap(blocks[0].j);
-  fs.swap(blocks[0].fs);
-  mr.swap(blocks[0].mr);
-  start.assign(n + 1, 0);
-  size_t i = 0;
-  for (int t = 0; t < nt; ++t) {
-    const Block& b = blocks[t];
-    for (std::int32_t c : b.count) {
-      start[i + 1] = start[i] + c;
-      ++i;
+  };
+  auto place_rows = [&](int t) {
+    RowBlock& b = blocks_[t];
+    const size_t e = first_entry[t], lo = first(t);
+    if (nt == 1) { // the whole list: the arrays trade places (the old ones are the next build's)
+      j.swap(b.j);
+      fs.swap(b.fs);
+      mr.swap(b.mr);
+    } else {
+      std::copy(b.j.begin(), b.j.end(), j.begin() + e);
+      std::copy(b.fs.begin(), b.fs.end(), fs.begin() + e);
+      std::copy(b.mr.begin(), b.mr.end(), mr.begin() + e);
     }
-    if (t > 0) {
-      j.insert(j.end(), b.j.begin(), b.j.end());
-      fs.insert(fs.end(), b.fs.begin(), b.fs.end());
-      mr.insert(mr.end(), b.mr.begin(), b.mr.end());
+    std::int32_t at = static_cast<std::int32_t>(e);
+    for (size_t r = 0; r < b.count.size(); ++r) {
+      at += b.count[r];
+      start[lo + r + 1] = at;
     }
+  };
+#pragma omp parallel num_threads(nt) if (nt > 1)
+  { // (a smaller team than asked for, nested or limited, takes the blocks in turn)
+    for (int t = omp_get_thread_num(); t < nt; t += omp_get_num_threads())
+      make_rows(t);
+#pragma omp barrier
+#pragma omp single
+    {
+      for (int u = 0; u < nt; ++u)
+        first_entry[u + 1] = first_entry[u] + blocks_[u].j.size();
+      if (nt > 1) {
+        j.resize(first_entry[nt]);
+        fs.resize(first_entry[nt]);
+        mr.resize(first_entry[nt]);
+      }
+      start.resize(n + 1);
+      start[0] = 0;
+    } // (its barrier: the list's arrays have their new size)
+    for (int t = omp_get_thread_num(); t < nt; t += omp_get_num_threads())
+      place_rows(t);
   }
   reach.clear();
   pos0_ = p.pos;

@@ -130,6 +130,25 @@ TEST_CASE("a pile stepped on one and on three threads ends in the same state bit
   CHECK(same_bits(a.p.omega, b.p.omega));
 }
 
+TEST_CASE("the skin check done in the integration rebuilds the list exactly when a check of the "
+          "positions before the step would", "[verification][solver]") {
+  for (int threads : {1, 2}) {
+    INFO(threads << " threads");
+    Engine e = pile();
+    e.threads = threads;
+    int rebuilt = 0, kept = 0;
+    for (int s = 0; s < 400; ++s) {
+      const bool stale = e.nl.stale(e.p, ThreadRanges{}); // one range over all spheres
+      const int builds = e.nl.builds;
+      e.step();
+      CHECK((e.nl.builds > builds) == stale);
+      (e.nl.builds > builds ? rebuilt : kept) += 1;
+    }
+    CHECK(rebuilt >= 3); // the pile moves: the check is tried both ways
+    CHECK(kept > 100);
+  }
+}
+
 // The lattice with each sphere bonded to its neighbours along z (weak bonds: the throw breaks a
 // part); with `two_laws`, every third bond softens in tension (another row of the bond blocks).
 Engine bonded_lattice(bool two_laws) {

@@ -48,6 +48,7 @@ struct Engine {
   double unbalanced_force_ratio() const;
   // Derived state after a checkpoint is read.
   void after_load() {
+    moved_at_ = -1;
     refresh_bonded();
     clump_order_ = clump_memory_order(p, clumps);
     blocks_valid_ = false;
@@ -63,6 +64,11 @@ private:
   size_t bonds_seen_ = ~size_t{0};
   std::vector<std::int32_t> clump_order_; // clumps by their members' place in memory (any order is correct)
   ThreadRanges ranges_; // the step's sphere ranges, one per thread (rows balanced by entries)
+  // The skin check of the last step's integration, for the step after it: valid while `steps`
+  // is moved_at_ (nothing but the engine moves spheres between steps; a load resets it) and
+  // there are no clumps (their members move after it).
+  bool moved_ = true;
+  long moved_at_ = -1;
   void refresh_bonded();
   void team_step(); // pairs, walls and integration in one team (no bonds)
   void move_dead_weight(Wall& w) const; // its velocity from its load and the spheres' push

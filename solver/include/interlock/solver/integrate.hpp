@@ -8,10 +8,14 @@
 namespace interlock::solver {
 
 // Free spheres only (inverse mass > 0); clump members and fixed spheres are left alone.
-// Returns nothing; forces include contacts, bonds and walls, gravity is added here. Each
-// thread takes its range (one range when `r` does not cover the spheres).
-void integrate_spheres(Particles& p, const V4& gravity, double dt, double alpha, const ThreadRanges& r);
+// Forces include contacts, bonds and walls, gravity is added here. Each thread takes its range
+// (one range when `r` does not cover the spheres). Returns whether a sphere ended more than
+// sqrt(lim2) from its place in `pos0` (the neighbour list's skin check, done while the positions
+// are at hand; false without `pos0`).
+bool integrate_spheres(Particles& p, const V4& gravity, double dt, double alpha, const ThreadRanges& r,
+                       const V4* pos0 = nullptr, double lim2 = 0);
 // The spheres [lo, hi) only (for a team run by the caller).
-void integrate_range(Particles& p, const V4& gravity, double dt, double alpha, int lo, int hi);
+bool integrate_range(Particles& p, const V4& gravity, double dt, double alpha, int lo, int hi,
+                     const V4* pos0 = nullptr, double lim2 = 0);
 
 } // namespace interlock::solver

@@ -36,6 +36,15 @@ public:
   // Positions and ids at the last build (entries refer to those indices); kept for checkpoints.
   std::vector<V4> pos0_;
   std::vector<std::int32_t> old_id_;
+
+private:
+  // Each build thread's new rows, kept between builds: growing fresh arrays at every build
+  // cost page faults, which threads take one at a time (the build did not get faster on two).
+  struct RowBlock {
+    std::vector<std::int32_t> j, count;
+    std::vector<V4> fs, mr;
+  };
+  std::vector<RowBlock> blocks_;
 };
 
 } // namespace interlock::solver
