@@ -193,9 +193,9 @@ void Engine::step() {
 
 void Engine::team_step() {
   // Each thread loads and moves only its own range's spheres, so one team does the pairs, the
-  // walls and the integration, and waits once: every thread has read the positions it needs
-  // (its rows' partners, its boundary pass) before any moves its spheres. The same numbers as
-  // the loops one by one.
+  // walls and the integration; a thread moves its spheres once the threads that read them have
+  // (the rows before its block, the boundary passes after it; PairTeam::wait_to_move). The same
+  // numbers as the loops one by one.
   const int nt = ranges_.threads();
   const auto& cut = ranges_.cut;
   PairTeam pairs(p, nl, table, dt, ranges_);
@@ -219,7 +219,7 @@ void Engine::team_step() {
       pairs.block(q);
       wall_loads(p, walls, table, dt, cut[q], cut[q + 1], buffers);
       ranges_.record(q, omp_get_wtime() - t0, nl.start[cut[q + 1]] - nl.start[cut[q]]);
-#pragma omp barrier
+      pairs.wait_to_move(q);
       if (integrate_range(p, gravity, dt, alpha, cut[q], cut[q + 1], nl.pos0_.data(), lim2)) {
 #pragma omp atomic write
         moved = 1;

@@ -311,7 +311,7 @@ PairBatch& thread_batch() {
 } // namespace
 
 PairTeam::PairTeam(Particles& P, NeighborList& nl, const ContactTable& t, double dt, const ThreadRanges& r)
-    : P_(P), nl_(nl), t_(t), dt_(dt), cut_(r.cut) {
+    : P_(P), nl_(nl), t_(t), dt_(dt), cut_(r.cut), rows_done_(r.cut.size() - 1) {
   const int n = static_cast<int>(P.size());
   // reach[i]: the last partner of rows 0..i; the rows from the first whose reach gets into a
   // block are those the block's boundary pass reads.
@@ -353,6 +353,21 @@ void PairTeam::block(int q) {
     }
   };
   rows(P_, nl_, t_, dt_, lo, hi, hi, thread_batch(), wait_row, ready);
+  rows_done_[q].store(1, std::memory_order_release);
+}
+
+void PairTeam::wait_to_move(int q) const {
+  auto spin = [] {
+#if defined(__x86_64__)
+    _mm_pause();
+#endif
+  };
+  const int threads = static_cast<int>(cut_.size()) - 1;
+  while (passes_.load(std::memory_order_acquire) < threads)
+    spin();
+  for (int p = 0; p < q; ++p)
+    while (rows_done_[p].load(std::memory_order_acquire) == 0)
+      spin();
 }
 
 void PairTeam::all() { // every boundary pass before any row changes a history

@@ -49,6 +49,9 @@ public:
   PairTeam(Particles& p, NeighborList& nl, const ContactTable& t, double dt, const ThreadRanges& ranges);
   void block(int q);
   void all();
+  // Thread q may move its spheres once this returns: every boundary pass (they read earlier
+  // blocks' spheres) and the rows of every earlier block (they read later blocks' spheres) done.
+  void wait_to_move(int q) const;
 
 private:
   int first_reaching(int c) const;
@@ -59,6 +62,7 @@ private:
   double dt_;
   const std::vector<int>& cut_;
   std::atomic<int> passes_{0};
+  std::vector<std::atomic<int>> rows_done_; // per block
 };
 
 // The intact bonds in blocks (contact::BondBlock), in bond order, while the engine steps: the
