@@ -4,6 +4,7 @@
 #include "interlock/solver/integrate.hpp"
 
 #include <algorithm>
+#include <atomic>
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
@@ -200,6 +201,11 @@ void Engine::team_step() {
   const auto& cut = ranges_.cut;
   PairTeam pairs(p, nl, table, dt, ranges_);
   wall_loads_open(walls, buffers);
+  // Each thread's wall sums carried on from the previous thread's (the one-thread order), after
+  // its integration: by then the previous one has long been done with its walls.
+  const size_t nw = walls.size();
+  buffers.wall_sum.assign(nw * nt, V4{});
+  std::vector<std::atomic<int>> carried(nt);
   ranges_.busy.assign(nt, 0.0);
   ranges_.work.assign(nt, 0.0);
   const double lim2 = 0.25 * nl.skin * nl.skin;
@@ -212,6 +218,7 @@ void Engine::team_step() {
         pairs.all();
         wall_loads(p, walls, table, dt, 0, static_cast<int>(p.size()), buffers);
         moved = integrate_range(p, gravity, dt, alpha, 0, static_cast<int>(p.size()), nl.pos0_.data(), lim2);
+        wall_loads_carry(walls, buffers, 0, static_cast<int>(p.size()), nullptr, &buffers.wall_sum[nw * (nt - 1)]);
       }
     } else {
       const int q = omp_get_thread_num();
@@ -224,10 +231,15 @@ void Engine::team_step() {
 #pragma omp atomic write
         moved = 1;
       }
+      if (q > 0)
+        wait_for(carried[q - 1], 1);
+      wall_loads_carry(walls, buffers, cut[q], cut[q + 1], q > 0 ? &buffers.wall_sum[nw * (q - 1)] : nullptr,
+                       &buffers.wall_sum[nw * q]);
+      carried[q].store(1, std::memory_order_release);
     }
   }
   moved_ = moved != 0;
-  wall_loads_sum(walls, buffers);
+  wall_loads_apply(walls, &buffers.wall_sum[nw * (nt - 1)]);
 }
 
 size_t Engine::sphere_contacts() const {

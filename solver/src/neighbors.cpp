@@ -164,10 +164,16 @@ void NeighborList::build(const Particles& p, const std::function<bool(int, int)>
             if (x < 0 || y < 0 || z < 0 || x >= dim[0] || y >= dim[1] || z >= dim[2])
               continue;
             const long cc = (z * dim[1] + y) * dim[0] + x;
-            for (std::int32_t m = cstart[cc]; m < cstart[cc + 1]; ++m) {
+            // A cell's members are in index order: a cell of only earlier spheres (every cell
+            // before i's own, once the spheres are sorted by cell) is passed over at once.
+            const std::int32_t m1 = cstart[cc + 1];
+            if (m1 == cstart[cc] || members[m1 - 1] <= static_cast<std::int32_t>(i))
+              continue;
+            std::int32_t m = cstart[cc];
+            while (members[m] <= static_cast<std::int32_t>(i))
+              ++m;
+            for (; m < m1; ++m) {
               const std::int32_t o = members[m];
-              if (o <= static_cast<std::int32_t>(i))
-                continue;
               const V4 d = p.pos[o] - q;
               const double cut = q.w + p.pos[o].w + skin;
               if (dot(d, d) < cut * cut && !excluded(static_cast<int>(i), o))

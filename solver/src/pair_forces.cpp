@@ -345,29 +345,15 @@ void PairTeam::block(int q) {
   // The rows that later blocks' boundary passes read are changed only after those passes.
   const int lo = cut_[q], hi = cut_[q + 1];
   const int wait_row = q + 1 < threads ? std::max(lo, first_reaching(hi)) : -1;
-  auto ready = [&] {
-    while (passes_.load(std::memory_order_acquire) < threads) {
-#if defined(__x86_64__)
-      _mm_pause();
-#endif
-    }
-  };
+  auto ready = [&] { wait_for(passes_, threads); };
   rows(P_, nl_, t_, dt_, lo, hi, hi, thread_batch(), wait_row, ready);
   rows_done_[q].store(1, std::memory_order_release);
 }
 
 void PairTeam::wait_to_move(int q) const {
-  auto spin = [] {
-#if defined(__x86_64__)
-    _mm_pause();
-#endif
-  };
-  const int threads = static_cast<int>(cut_.size()) - 1;
-  while (passes_.load(std::memory_order_acquire) < threads)
-    spin();
+  wait_for(passes_, static_cast<int>(cut_.size()) - 1);
   for (int p = 0; p < q; ++p)
-    while (rows_done_[p].load(std::memory_order_acquire) == 0)
-      spin();
+    wait_for(rows_done_[p], 1);
 }
 
 void PairTeam::all() { // every boundary pass before any row changes a history

@@ -8,6 +8,7 @@
 #include "interlock/solver/contact/rolling.hpp"
 
 #include <algorithm>
+#include <limits>
 
 namespace interlock::solver {
 namespace {
@@ -180,16 +181,35 @@ void wall_loads(Particles& P, std::vector<Wall>& walls, const ContactTable& t, d
   }
 }
 
-void wall_loads_sum(std::vector<Wall>& walls, const ThreadBuffers& tb) {
+void wall_loads_carry(const std::vector<Wall>& walls, const ThreadBuffers& tb, int lo, int hi, const V4* from,
+                      V4* to) {
   for (size_t wi = 0; wi < walls.size(); ++wi) {
+    const Wall& w = walls[wi];
+    const long c0 = std::lower_bound(w.cand.begin(), w.cand.end(), lo) - w.cand.begin();
+    const long c1 = std::lower_bound(w.cand.begin() + c0, w.cand.end(), hi) - w.cand.begin();
     WallPartial sum;
-    for (const V4& l : tb.wall_load[wi]) { // a candidate apart adds zeros: the sums are exact
+    if (from)
+      sum = {V4{from[wi].x, from[wi].y, from[wi].z, 0}, from[wi].w};
+    for (long c = c0; c < c1; ++c) { // a candidate apart adds zeros: the sums are exact
+      const V4& l = tb.wall_load[wi][c];
       sum.kn += l.w;
       sub(sum.force, V4{l.x, l.y, l.z, 0});
     }
-    add(walls[wi].force, sum.force);
-    walls[wi].kn_sum += sum.kn;
+    to[wi] = V4{sum.force.x, sum.force.y, sum.force.z, sum.kn};
   }
+}
+
+void wall_loads_apply(std::vector<Wall>& walls, const V4* sums) {
+  for (size_t wi = 0; wi < walls.size(); ++wi) {
+    add(walls[wi].force, V4{sums[wi].x, sums[wi].y, sums[wi].z, 0});
+    walls[wi].kn_sum += sums[wi].w;
+  }
+}
+
+void wall_loads_sum(std::vector<Wall>& walls, const ThreadBuffers& tb) {
+  std::vector<V4> sums(walls.size());
+  wall_loads_carry(walls, tb, 0, std::numeric_limits<int>::max(), nullptr, sums.data());
+  wall_loads_apply(walls, sums.data());
 }
 
 } // namespace interlock::solver

@@ -33,6 +33,7 @@ struct ContactTable {
 struct ThreadBuffers {
   std::vector<V4> bond_load;               // per bond position: force on b (w: 1 intact), torque on a, on b
   std::vector<std::vector<V4>> wall_load; // per wall, per candidate
+  std::vector<V4> wall_sum;               // per thread, per wall: the sums carried (wall_loads_carry)
 };
 
 // Sets p.force / p.torque to the spheres' contact loads (pair_forces.cpp; the other loops then
@@ -109,10 +110,16 @@ void build_wall_candidates(const Particles& p, std::vector<Wall>& walls, double 
 void wall_forces(Particles& p, std::vector<Wall>& walls, const ContactTable& t, double dt,
                  const ThreadRanges& ranges, ThreadBuffers& buffers);
 // The same in parts, for a team run by the caller: wall_loads_open before the team, wall_loads
-// on each thread's sphere range [lo, hi), wall_loads_sum after it.
+// on each thread's sphere range [lo, hi), wall_loads_sum after it. Or, so that no thread reads
+// another's candidate loads, each thread's sum carried on from the previous thread's, in range
+// order (wall_loads_carry: `from` the previous range's sums or null for the first, into `to`;
+// x, y, z the reaction, w the stiffness, per wall), and wall_loads_apply with the last one's.
 void wall_loads_open(const std::vector<Wall>& walls, ThreadBuffers& buffers);
 void wall_loads(Particles& p, std::vector<Wall>& walls, const ContactTable& t, double dt, int lo, int hi,
                 ThreadBuffers& buffers);
 void wall_loads_sum(std::vector<Wall>& walls, const ThreadBuffers& buffers);
+void wall_loads_carry(const std::vector<Wall>& walls, const ThreadBuffers& buffers, int lo, int hi, const V4* from,
+                      V4* to);
+void wall_loads_apply(std::vector<Wall>& walls, const V4* sums);
 
 } // namespace interlock::solver

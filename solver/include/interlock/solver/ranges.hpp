@@ -2,8 +2,12 @@
 // Sphere-index ranges, one per thread, shared by every loop of a step (the skin check, the pair
 // loop, the walls, the integration): a sphere is handled by the same thread throughout, so its
 // state stays in that core's cache instead of crossing between cores between the loops.
+#include <atomic>
 #include <omp.h>
 #include <vector>
+#if defined(__x86_64__)
+#include <immintrin.h>
+#endif
 
 namespace interlock::solver {
 
@@ -33,6 +37,15 @@ template <class F> void on_ranges(const ThreadRanges& r, int n, F&& f) {
   { // a smaller team than asked for (nested, limited) takes the ranges in turn
     for (int q = omp_get_thread_num(); q < nt; q += omp_get_num_threads())
       f(q, r.cut[q], r.cut[q + 1]);
+  }
+}
+
+// Waits until `flag` is at least `value` (set with release by another thread of the team).
+inline void wait_for(const std::atomic<int>& flag, int value) {
+  while (flag.load(std::memory_order_acquire) < value) {
+#if defined(__x86_64__)
+    _mm_pause();
+#endif
   }
 }
 
