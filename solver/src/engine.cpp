@@ -218,7 +218,7 @@ void Engine::team_step() {
         pairs.all();
         wall_loads(p, walls, table, dt, 0, static_cast<int>(p.size()), buffers);
         moved = integrate_range(p, gravity, dt, alpha, 0, static_cast<int>(p.size()), nl.pos0_.data(), lim2);
-        wall_loads_carry(walls, buffers, 0, static_cast<int>(p.size()), nullptr, &buffers.wall_sum[nw * (nt - 1)]);
+        wall_loads_carry(walls, buffers, 0, static_cast<int>(p.size()), nullptr, buffers.wall_sum.data() + nw * (nt - 1));
       }
     } else {
       const int q = omp_get_thread_num();
@@ -233,13 +233,13 @@ void Engine::team_step() {
       }
       if (q > 0)
         wait_for(carried[q - 1], 1);
-      wall_loads_carry(walls, buffers, cut[q], cut[q + 1], q > 0 ? &buffers.wall_sum[nw * (q - 1)] : nullptr,
-                       &buffers.wall_sum[nw * q]);
+      V4* sums = buffers.wall_sum.data(); // (no walls: an empty array, nothing read or written)
+      wall_loads_carry(walls, buffers, cut[q], cut[q + 1], q > 0 ? sums + nw * (q - 1) : nullptr, sums + nw * q);
       carried[q].store(1, std::memory_order_release);
     }
   }
   moved_ = moved != 0;
-  wall_loads_apply(walls, &buffers.wall_sum[nw * (nt - 1)]);
+  wall_loads_apply(walls, buffers.wall_sum.data() + nw * (nt - 1));
 }
 
 size_t Engine::sphere_contacts() const {
