@@ -8,7 +8,6 @@
 #include "interlock/solver/contact/rolling.hpp"
 
 #include <algorithm>
-#include <limits>
 
 namespace interlock::solver {
 namespace {
@@ -130,6 +129,12 @@ void wall_range(Particles& P, Wall& w, long c0, long c1, const ContactTable& t, 
   }
 }
 
+// The candidates of wall w among spheres [lo, hi): [c0, c1) (the candidates are in sphere order).
+void candidates_in(const Wall& w, int lo, int hi, long& c0, long& c1) {
+  c0 = std::lower_bound(w.cand.begin(), w.cand.end(), lo) - w.cand.begin();
+  c1 = std::lower_bound(w.cand.begin() + c0, w.cand.end(), hi) - w.cand.begin();
+}
+
 // Each thread's batch scratch, kept between steps.
 WallBatch& thread_batch() {
   static thread_local WallBatch batch;
@@ -160,7 +165,9 @@ void wall_forces(Particles& P, std::vector<Wall>& walls, const ContactTable& t, 
   // candidate order: the same sums as one thread's, whatever the ranges.
   wall_loads_open(walls, tb);
   on_ranges(r, n, [&](int, int lo, int hi) { wall_loads(P, walls, t, dt, lo, hi, tb); });
-  wall_loads_sum(walls, tb);
+  tb.wall_sum.resize(walls.size()); // the one-thread sums, in candidate order
+  wall_loads_carry(walls, tb, 0, n, nullptr, tb.wall_sum.data());
+  wall_loads_apply(walls, tb.wall_sum.data());
 }
 
 void wall_loads_open(const std::vector<Wall>& walls, ThreadBuffers& tb) {
@@ -174,8 +181,8 @@ void wall_loads(Particles& P, std::vector<Wall>& walls, const ContactTable& t, d
   WallBatch& b = thread_batch();
   for (size_t wi = 0; wi < walls.size(); ++wi) {
     Wall& w = walls[wi];
-    const long c0 = std::lower_bound(w.cand.begin(), w.cand.end(), lo) - w.cand.begin();
-    const long c1 = std::lower_bound(w.cand.begin() + c0, w.cand.end(), hi) - w.cand.begin();
+    long c0, c1;
+    candidates_in(w, lo, hi, c0, c1);
     WallPartial unused;
     wall_range(P, w, c0, c1, t, dt, b, unused, tb.wall_load[wi].data());
   }
@@ -185,8 +192,8 @@ void wall_loads_carry(const std::vector<Wall>& walls, const ThreadBuffers& tb, i
                       V4* to) {
   for (size_t wi = 0; wi < walls.size(); ++wi) {
     const Wall& w = walls[wi];
-    const long c0 = std::lower_bound(w.cand.begin(), w.cand.end(), lo) - w.cand.begin();
-    const long c1 = std::lower_bound(w.cand.begin() + c0, w.cand.end(), hi) - w.cand.begin();
+    long c0, c1;
+    candidates_in(w, lo, hi, c0, c1);
     WallPartial sum;
     if (from)
       sum = {V4{from[wi].x, from[wi].y, from[wi].z, 0}, from[wi].w};
@@ -204,12 +211,6 @@ void wall_loads_apply(std::vector<Wall>& walls, const V4* sums) {
     add(walls[wi].force, V4{sums[wi].x, sums[wi].y, sums[wi].z, 0});
     walls[wi].kn_sum += sums[wi].w;
   }
-}
-
-void wall_loads_sum(std::vector<Wall>& walls, const ThreadBuffers& tb) {
-  std::vector<V4> sums(walls.size());
-  wall_loads_carry(walls, tb, 0, std::numeric_limits<int>::max(), nullptr, sums.data());
-  wall_loads_apply(walls, sums.data());
 }
 
 } // namespace interlock::solver

@@ -110,14 +110,13 @@ void build_wall_candidates(const Particles& p, std::vector<Wall>& walls, double 
 void wall_forces(Particles& p, std::vector<Wall>& walls, const ContactTable& t, double dt,
                  const ThreadRanges& ranges, ThreadBuffers& buffers);
 // The same in parts, for a team run by the caller: wall_loads_open before the team, wall_loads
-// on each thread's sphere range [lo, hi), wall_loads_sum after it. Or, so that no thread reads
-// another's candidate loads, each thread's sum carried on from the previous thread's, in range
-// order (wall_loads_carry: `from` the previous range's sums or null for the first, into `to`;
-// x, y, z the reaction, w the stiffness, per wall), and wall_loads_apply with the last one's.
+// on each thread's sphere range [lo, hi); then, so that no thread reads another's candidate
+// loads, each thread's sums carried on from the previous thread's, in range order
+// (wall_loads_carry: `from` the previous range's sums or null for the first, into `to`; x, y, z
+// the reaction, w the stiffness, per wall), and wall_loads_apply with the last one's.
 void wall_loads_open(const std::vector<Wall>& walls, ThreadBuffers& buffers);
 void wall_loads(Particles& p, std::vector<Wall>& walls, const ContactTable& t, double dt, int lo, int hi,
                 ThreadBuffers& buffers);
-void wall_loads_sum(std::vector<Wall>& walls, const ThreadBuffers& buffers);
 void wall_loads_carry(const std::vector<Wall>& walls, const ThreadBuffers& buffers, int lo, int hi, const V4* from,
                       V4* to);
 void wall_loads_apply(std::vector<Wall>& walls, const V4* sums);
