@@ -226,8 +226,17 @@ void Engine::team_step() {
       pairs.block(q);
       wall_loads(p, walls, table, dt, cut[q], cut[q + 1], buffers);
       ranges_.record(q, omp_get_wtime() - t0, nl.start[cut[q + 1]] - nl.start[cut[q]]);
+      // The spheres no other thread reads first, claiming the lines of those they read; then,
+      // once the readers are done, those.
+      int below, above;
+      pairs.shared(q, below, above);
+      const int mid = below + std::max(0, above - below) / 2;
+      bool far = integrate_claiming(p, gravity, dt, alpha, below, mid, cut[q], below, nl.pos0_.data(), lim2);
+      far |= integrate_claiming(p, gravity, dt, alpha, mid, std::max(mid, above), above, cut[q + 1], nl.pos0_.data(), lim2);
       pairs.wait_to_move(q);
-      if (integrate_range(p, gravity, dt, alpha, cut[q], cut[q + 1], nl.pos0_.data(), lim2)) {
+      far |= integrate_range(p, gravity, dt, alpha, cut[q], below, nl.pos0_.data(), lim2);
+      far |= integrate_range(p, gravity, dt, alpha, std::max(below, above), cut[q + 1], nl.pos0_.data(), lim2);
+      if (far) {
 #pragma omp atomic write
         moved = 1;
       }

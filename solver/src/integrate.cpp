@@ -107,6 +107,35 @@ bool integrate_range(Particles& p, const V4& g, double dt, double alpha, int lo,
   return far > lim2;
 }
 
+// Asks for the cache line at `a` to be this core's alone (x86: prefetchw; elsewhere a prefetch
+// for writing, where the compiler has one).
+inline void claim_line(const void* a) {
+#if defined(__x86_64__)
+  asm volatile("prefetchw %0" ::"m"(*static_cast<const char*>(a)));
+#else
+  __builtin_prefetch(a, 1, 3);
+#endif
+}
+
+bool integrate_claiming(Particles& p, const V4& g, double dt, double alpha, int lo, int hi, int clo, int chi,
+                        const V4* pos0, double lim2) {
+  constexpr int chunk = 64, per_line = 64 / sizeof(V4); // spheres; spheres in a 64-byte line
+  const int chunks = std::max(1, (hi - lo + chunk - 1) / chunk);
+  const int lines = (std::max(0, chi - clo) + per_line - 1) / per_line;
+  const int each = (lines + chunks - 1) / chunks; // lines of each array claimed after a chunk
+  bool far = false;
+  int c = clo;
+  for (int a = lo; a < hi; a += chunk) {
+    far |= integrate_range(p, g, dt, alpha, a, std::min(hi, a + chunk), pos0, lim2);
+    for (int k = 0; k < each && c < chi; ++k, c += per_line) {
+      claim_line(&p.pos[c]);
+      claim_line(&p.vel[c]);
+      claim_line(&p.omega[c]);
+    }
+  }
+  return far;
+}
+
 bool integrate_spheres(Particles& p, const V4& g, double dt, double alpha, const ThreadRanges& r, const V4* pos0,
                        double lim2) {
   int moved = 0;

@@ -356,6 +356,12 @@ void PairTeam::wait_to_move(int q) const {
     wait_for(rows_done_[p], 1);
 }
 
+void PairTeam::shared(int q, int& below, int& above) const {
+  const int lo = cut_[q], hi = cut_[q + 1], threads = static_cast<int>(cut_.size()) - 1;
+  below = q > 0 && lo > 0 ? std::clamp(nl_.reach[lo - 1] + 1, lo, hi) : lo;
+  above = q + 1 < threads ? std::clamp(first_reaching(hi), lo, hi) : hi;
+}
+
 void PairTeam::all() { // every boundary pass before any row changes a history
   const int threads = static_cast<int>(cut_.size()) - 1;
   for (int q = 0; q < threads; ++q)

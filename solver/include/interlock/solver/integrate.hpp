@@ -17,5 +17,11 @@ bool integrate_spheres(Particles& p, const V4& gravity, double dt, double alpha,
 // The spheres [lo, hi) only (for a team run by the caller).
 bool integrate_range(Particles& p, const V4& gravity, double dt, double alpha, int lo, int hi,
                      const V4* pos0 = nullptr, double lim2 = 0);
+// The same, while asking for this core's own copy of the spheres [clo, chi)'s position,
+// velocity and spin lines (`prefetchw`, a few after each chunk of [lo, hi)), which other cores
+// have read this step: their integration, next, then does not wait on each store for another
+// core to let go of the line. [clo, chi) itself is not moved here.
+bool integrate_claiming(Particles& p, const V4& gravity, double dt, double alpha, int lo, int hi, int clo,
+                        int chi, const V4* pos0 = nullptr, double lim2 = 0);
 
 } // namespace interlock::solver

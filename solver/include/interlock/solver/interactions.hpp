@@ -53,6 +53,11 @@ public:
   // Thread q may move its spheres once this returns: every boundary pass (they read earlier
   // blocks' spheres) and the rows of every earlier block (they read later blocks' spheres) done.
   void wait_to_move(int q) const;
+  // The spheres of block q that other threads read in this step: [cut[q], below) by the rows of
+  // earlier blocks (they may move after wait_to_move), [above, cut[q + 1]) by the boundary passes
+  // of later ones (done by the time block q's rows are: its rows wait for them). The others may
+  // move as soon as their own loads are in.
+  void shared(int q, int& below, int& above) const;
 
 private:
   int first_reaching(int c) const;
