@@ -35,7 +35,7 @@ void Engine::rebuild() {
   build_wall_candidates(p, walls, nl.skin);
   if (blocks_valid_)
     blocks_.place(p);
-  clump_order_ = clump_memory_order(p, clumps);
+  clump_members_ = clump_members(p, clumps, clump_memory_order(p, clumps));
 }
 
 const std::vector<contact::Bond>& Engine::bonds() const {
@@ -171,8 +171,11 @@ void Engine::step() {
     wall_forces(p, walls, table, dt, ranges_, buffers);
     moved_ = integrate_spheres(p, gravity, dt, alpha, ranges_, nl.pos0_.data(), 0.25 * nl.skin * nl.skin);
   }
-  if (!clumps.empty())
-    integrate_clumps(p, clumps, clump_order_, gravity, dt, alpha, threads);
+  if (!clumps.empty()) {
+    if (clump_members_.order.size() != clumps.size()) // clumps added since the last rebuild
+      clump_members_ = clump_members(p, clumps, clump_memory_order(p, clumps));
+    integrate_clumps(p, clumps, clump_members_, gravity, dt, alpha, threads);
+  }
   for (auto& w : walls) {
     if (w.servo) {
       // Stress control along the normal: approach while the spheres push less than the target.

@@ -264,7 +264,7 @@ TEST_CASE("clumps integrated in blocks step each clump as one clump alone, on an
     for (const int threads : {1, 3}) {
       Particles q = p;
       std::vector<Clump> cl = clumps;
-      integrate_clumps(q, cl, order, g, dt, alpha, threads);
+      integrate_clumps(q, cl, clump_members(q, cl, order), g, dt, alpha, threads);
       int differ = 0;
       for (size_t c = 0; c < cl.size(); ++c)
         differ += !(same_bits(cl[c].x, ref_clumps[c].x) && same_bits(cl[c].v, ref_clumps[c].v) &&

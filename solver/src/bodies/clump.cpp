@@ -76,6 +76,27 @@ std::vector<std::int32_t> clump_memory_order(const Particles& p, const std::vect
   return order;
 }
 
+ClumpMembers clump_members(const Particles& p, const std::vector<Clump>& clumps, std::vector<std::int32_t> order) {
+  ClumpMembers m;
+  size_t total = 0;
+  for (const std::int32_t c : order)
+    total += clumps[c].member_id.size();
+  m.start.reserve(order.size() + 1);
+  m.index.reserve(total);
+  m.body.reserve(total);
+  m.start.push_back(0);
+  for (const std::int32_t c : order) {
+    const Clump& k = clumps[c];
+    for (size_t j = 0; j < k.member_id.size(); ++j) {
+      m.index.push_back(p.index_of[k.member_id[j]]);
+      m.body.push_back(k.member_body[j]);
+    }
+    m.start.push_back(static_cast<std::int32_t>(m.index.size()));
+  }
+  m.order = std::move(order);
+  return m;
+}
+
 namespace {
 
 constexpr int kLanes = 64; // clumps a block
@@ -142,20 +163,20 @@ void axis_flow(ClumpLanes& b, double h) {
 }
 
 // One block: the bodies' loads from their members, the bodies integrated, the members placed.
-void integrate_block(Particles& p, std::vector<Clump>& clumps, const std::int32_t* ids, int n, const V4& g,
+// The clumps order[k0 .. k0 + n) of `cm`.
+void integrate_block(Particles& p, std::vector<Clump>& clumps, const ClumpMembers& cm, long k0, int n, const V4& g,
                      double dt, double alpha, ClumpLanes& b, MemberLanes& ml) {
   b.n = n;
-  size_t members = 0;
+  const std::int32_t* ids = cm.order.data() + k0;
+  const std::int32_t* start = cm.start.data() + k0;
   for (int q = 0; q < n; ++q) {
     // The clumps come in their members' memory order, not their own: fetch the records a few
-    // ahead, and the member lists of the next but one (its record fetched two lanes ago).
+    // ahead.
     if (q + 4 < n) {
       const char* a = reinterpret_cast<const char*>(&clumps[ids[q + 4]]);
       for (size_t o = 0; o < sizeof(Clump); o += 64)
         __builtin_prefetch(a + o);
     }
-    if (q + 2 < n)
-      __builtin_prefetch(clumps[ids[q + 2]].member_id.data());
     const Clump& c = clumps[ids[q]];
     b.m[q] = c.mass, b.ix[q] = c.inertia.x, b.iy[q] = c.inertia.y, b.iz[q] = c.inertia.z;
     b.x[q] = c.x.x, b.y[q] = c.x.y, b.z[q] = c.x.z, b.vx[q] = c.v.x, b.vy[q] = c.v.y, b.vz[q] = c.v.z;
@@ -163,16 +184,16 @@ void integrate_block(Particles& p, std::vector<Clump>& clumps, const std::int32_
     b.q0[q] = c.q[0], b.q1[q] = c.q[1], b.q2[q] = c.q[2], b.q3[q] = c.q[3];
     // Forces on the members sum to the body; torques about its centroid.
     V4 F{c.mass * g.x, c.mass * g.y, c.mass * g.z, 0}, T{};
-    for (const auto id : c.member_id) {
-      const int i = p.index_of[id];
+    for (std::int32_t k = start[q]; k < start[q + 1]; ++k) {
+      const int i = cm.index[k];
       const V4 f = p.force[i] + p.fext[i];
       add(F, f);
       add(T, cross(p.pos[i] - c.x, f));
       add(T, p.torque[i]);
     }
     b.fx[q] = F.x, b.fy[q] = F.y, b.fz[q] = F.z, b.tx[q] = T.x, b.ty[q] = T.y, b.tz[q] = T.z;
-    members += c.member_id.size();
   }
+  const size_t members = static_cast<size_t>(start[n] - start[0]);
   if (alpha > 0) { // local damping against the body's velocity and angular velocity
 #pragma omp simd
     for (int q = 0; q < n; ++q) {
@@ -214,10 +235,10 @@ void integrate_block(Particles& p, std::vector<Clump>& clumps, const std::int32_
     c.v = {b.vx[q], b.vy[q], b.vz[q], c.v.w};
     c.L = {b.lx[q], b.ly[q], b.lz[q], c.L.w};
     c.q = {b.q0[q], b.q1[q], b.q2[q], b.q3[q]};
-    for (size_t m = 0; m < c.member_id.size(); ++m, ++k) {
+    for (std::int32_t e = start[q]; e < start[q + 1]; ++e, ++k) {
       ml.lane[k] = q;
-      ml.index[k] = p.index_of[c.member_id[m]];
-      ml.bx[k] = c.member_body[m].x, ml.by[k] = c.member_body[m].y, ml.bz[k] = c.member_body[m].z;
+      ml.index[k] = cm.index[e];
+      ml.bx[k] = cm.body[e].x, ml.by[k] = cm.body[e].y, ml.bz[k] = cm.body[e].z;
     }
   }
   const int nm = static_cast<int>(members);
@@ -239,19 +260,11 @@ void integrate_block(Particles& p, std::vector<Clump>& clumps, const std::int32_
 
 } // namespace
 
-void integrate_clumps(Particles& p, std::vector<Clump>& clumps, const std::vector<std::int32_t>& order,
-                      const V4& g, double dt, double alpha, int threads) {
+void integrate_clumps(Particles& p, std::vector<Clump>& clumps, const ClumpMembers& cm, const V4& g, double dt,
+                      double alpha, int threads) {
   // Each clump reads its members' forces and writes only its own members: independent, so the
   // blocks may run on any thread.
-  const long nc = static_cast<long>(clumps.size());
-  std::vector<std::int32_t> identity;
-  const std::int32_t* ids = order.data();
-  if (order.size() != clumps.size()) {
-    identity.resize(clumps.size());
-    for (long k = 0; k < nc; ++k)
-      identity[k] = static_cast<std::int32_t>(k);
-    ids = identity.data();
-  }
+  const long nc = static_cast<long>(cm.order.size());
   const long blocks = (nc + kLanes - 1) / kLanes;
 #pragma omp parallel num_threads(threads) if (threads > 1 && blocks > 1)
   {
@@ -260,7 +273,7 @@ void integrate_clumps(Particles& p, std::vector<Clump>& clumps, const std::vecto
 #pragma omp for schedule(static)
     for (long k = 0; k < blocks; ++k) {
       const long lo = k * kLanes;
-      integrate_block(p, clumps, ids + lo, static_cast<int>(std::min<long>(kLanes, nc - lo)), g, dt, alpha, lanes,
+      integrate_block(p, clumps, cm, lo, static_cast<int>(std::min<long>(kLanes, nc - lo)), g, dt, alpha, lanes,
                       members);
     }
   }

@@ -50,7 +50,7 @@ struct Engine {
   void after_load() {
     moved_at_ = -1;
     refresh_bonded();
-    clump_order_ = clump_memory_order(p, clumps);
+    clump_members_ = clump_members(p, clumps, clump_memory_order(p, clumps));
     blocks_valid_ = false;
     records_stale_ = false;
   }
@@ -62,7 +62,7 @@ private:
   mutable bool records_stale_ = false; // the blocks hold newer state than the records
   std::unordered_set<std::uint64_t> bonded_; // intact bonds, by stable ids
   size_t bonds_seen_ = ~size_t{0};
-  std::vector<std::int32_t> clump_order_; // clumps by their members' place in memory (any order is correct)
+  ClumpMembers clump_members_; // clumps by their members' place in memory (any order is correct)
   ThreadRanges ranges_; // the step's sphere ranges, one per thread (rows balanced by entries)
   // The skin check of the last step's integration, for the step after it: valid while `steps`
   // is moved_at_ (nothing but the engine moves spheres between steps; a load resets it) and

@@ -32,11 +32,24 @@ struct Clump {
 int add_clump(Particles& p, std::vector<Clump>& clumps, const ClumpTemplate& t, double density,
               const V4& x, const std::array<double, 4>& q, int material);
 
+// The clumps' members laid out for the integration, clump after clump in `order`: each member's
+// sphere index and body-frame centre in one array each, so that a step reads them in a row
+// instead of through each clump's own lists and the id-to-index map. Made again whenever the
+// spheres are re-sorted (their indices change).
+struct ClumpMembers {
+  std::vector<std::int32_t> order; // the clumps, in the order they are integrated
+  std::vector<std::int32_t> start; // order[k]'s members are entries [start[k], start[k + 1])
+  std::vector<std::int32_t> index; // each member's sphere index
+  std::vector<V4> body;            // each member's body-frame centre (w: radius)
+};
+ClumpMembers clump_members(const Particles& p, const std::vector<Clump>& clumps, std::vector<std::int32_t> order);
+
 // Sums member forces, integrates the bodies (gravity, local damping alpha) and moves members,
-// visiting the clumps in `order` (each clump is independent of the others, so any order gives
-// the same result; memory order, clump_memory_order, reads and writes the members in a row).
-void integrate_clumps(Particles& p, std::vector<Clump>& clumps, const std::vector<std::int32_t>& order,
-                      const V4& gravity, double dt, double alpha, int threads = 1);
+// visiting the clumps in `members.order` (each clump is independent of the others, so any
+// order gives the same result; memory order, clump_memory_order, reads and writes the members
+// in a row).
+void integrate_clumps(Particles& p, std::vector<Clump>& clumps, const ClumpMembers& members, const V4& gravity,
+                      double dt, double alpha, int threads = 1);
 // The clumps in the order of their first members in the sphere arrays.
 std::vector<std::int32_t> clump_memory_order(const Particles& p, const std::vector<Clump>& clumps);
 
