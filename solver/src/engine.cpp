@@ -188,7 +188,8 @@ void Engine::step() {
     } else if (w.dead_weight()) {
       move_dead_weight(w);
     }
-    w.point = w.point + dt * w.velocity;
+    if (w.velocity.x != 0 || w.velocity.y != 0 || w.velocity.z != 0) // (a wall at rest keeps its line clean for the other cores)
+      w.point = w.point + dt * w.velocity;
   }
   time += dt;
   ++steps;

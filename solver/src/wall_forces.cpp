@@ -89,16 +89,27 @@ void scatter(Particles& P, Wall& w, WallBatch& b, double dt, WallPartial& sum, V
   b.n = 0;
 }
 
+// A sphere against an infinite plane: Wall::touch's plane case, inline.
+inline bool plane_touch(const Wall& w, const V4& x, V4& n, double& ov) {
+  const double dn = dot(x - w.point, w.normal);
+  if (dn >= x.w || dn <= 0)
+    return false;
+  n = w.normal;
+  ov = x.w - dn;
+  return true;
+}
+
 // Candidates [c0, c1) of wall w: the touching ones through the batch; the others lose their
-// history (and load nothing).
-void wall_range(Particles& P, Wall& w, long c0, long c1, const ContactTable& t, double dt,
-                WallBatch& b, WallPartial& sum, V4* load) {
+// history (and load nothing). `Plane`: w is an infinite plane (its test inline).
+template <bool Plane>
+void wall_range_of(Particles& P, Wall& w, long c0, long c1, const ContactTable& t, double dt,
+                   WallBatch& b, WallPartial& sum, V4* load) {
   for (long c = c0; c < c1; ++c) {
     const int i = w.cand[c];
     const V4& x = P.pos[i];
     V4 n;
     double ov;
-    if (!w.touch(x, n, ov)) {
+    if (!(Plane ? plane_touch(w, x, n, ov) : w.touch(x, n, ov))) {
       w.fs[c] = V4{};
       w.mr[c] = V4{};
       if (load)
@@ -127,6 +138,14 @@ void wall_range(Particles& P, Wall& w, long c0, long c1, const ContactTable& t, 
     batch_law(b, dt);
     scatter(P, w, b, dt, sum, load);
   }
+}
+
+void wall_range(Particles& P, Wall& w, long c0, long c1, const ContactTable& t, double dt, WallBatch& b,
+                WallPartial& sum, V4* load) {
+  if (w.finite())
+    wall_range_of<false>(P, w, c0, c1, t, dt, b, sum, load);
+  else
+    wall_range_of<true>(P, w, c0, c1, t, dt, b, sum, load);
 }
 
 // The candidates of wall w among spheres [lo, hi): [c0, c1) (the candidates are in sphere order).

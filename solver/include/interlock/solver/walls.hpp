@@ -35,11 +35,13 @@ struct Wall {
   double mass = 0;
   double load = 0;
   // Accumulated each step: force exerted by the spheres on the wall, and the normal stiffness
-  // of its contacts (the servo's gain is limited by it, as in PFC).
-  V4 force;
+  // of its contacts (the servo's gain is limited by it, as in PFC). On a cache line of their
+  // own: the main thread writes them every step, the other threads read the geometry and the
+  // candidate lists around them.
+  alignas(64) V4 force;
   double kn_sum = 0;
   // Candidate spheres (within skin of the wall) and their shear history.
-  std::vector<std::int32_t> cand;
+  alignas(64) std::vector<std::int32_t> cand;
   std::vector<V4> fs, mr; // shear force and rolling moment histories
   std::vector<std::int32_t> cand_id; // stable ids of cand at the last build
 
