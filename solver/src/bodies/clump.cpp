@@ -4,6 +4,8 @@
 
 #include <algorithm>
 #include <cmath>
+#include <map>
+#include <string>
 #include <utility>
 
 namespace interlock::solver {
@@ -83,15 +85,20 @@ ClumpMembers clump_members(const Particles& p, const std::vector<Clump>& clumps,
     total += clumps[c].member_id.size();
   m.start.reserve(order.size() + 1);
   m.index.reserve(total);
-  m.body.reserve(total);
+  m.shape.reserve(order.size());
   m.start.push_back(0);
+  // Shapes by their exact offsets (the bits: a shape is shared only where it is the same).
+  std::map<std::string, std::int32_t> seen;
   for (const std::int32_t c : order) {
     const Clump& k = clumps[c];
-    for (size_t j = 0; j < k.member_id.size(); ++j) {
+    for (size_t j = 0; j < k.member_id.size(); ++j)
       m.index.push_back(p.index_of[k.member_id[j]]);
-      m.body.push_back(k.member_body[j]);
-    }
     m.start.push_back(static_cast<std::int32_t>(m.index.size()));
+    std::string key(reinterpret_cast<const char*>(k.member_body.data()), k.member_body.size() * sizeof(V4));
+    const auto [at, fresh] = seen.emplace(std::move(key), static_cast<std::int32_t>(m.body.size()));
+    if (fresh)
+      m.body.insert(m.body.end(), k.member_body.begin(), k.member_body.end());
+    m.shape.push_back(at->second);
   }
   m.order = std::move(order);
   return m;
@@ -235,10 +242,12 @@ void integrate_block(Particles& p, std::vector<Clump>& clumps, const ClumpMember
     c.v = {b.vx[q], b.vy[q], b.vz[q], c.v.w};
     c.L = {b.lx[q], b.ly[q], b.lz[q], c.L.w};
     c.q = {b.q0[q], b.q1[q], b.q2[q], b.q3[q]};
+    const std::int32_t shift = cm.shape[k0 + q] - start[q]; // member e's centre: body[e + shift]
     for (std::int32_t e = start[q]; e < start[q + 1]; ++e, ++k) {
+      const V4& o = cm.body[e + shift];
       ml.lane[k] = q;
       ml.index[k] = cm.index[e];
-      ml.bx[k] = cm.body[e].x, ml.by[k] = cm.body[e].y, ml.bz[k] = cm.body[e].z;
+      ml.bx[k] = o.x, ml.by[k] = o.y, ml.bz[k] = o.z;
     }
   }
   const int nm = static_cast<int>(members);

@@ -40,7 +40,11 @@ struct ClumpMembers {
   std::vector<std::int32_t> order; // the clumps, in the order they are integrated
   std::vector<std::int32_t> start; // order[k]'s members are entries [start[k], start[k + 1])
   std::vector<std::int32_t> index; // each member's sphere index
-  std::vector<V4> body;            // each member's body-frame centre (w: radius)
+  // The members' body-frame centres (w: radius), once per distinct clump shape (clumps of one
+  // template share theirs, so a library's few shapes stay in cache): order[k]'s are
+  // body[shape[k] ...], in member order.
+  std::vector<std::int32_t> shape;
+  std::vector<V4> body;
 };
 ClumpMembers clump_members(const Particles& p, const std::vector<Clump>& clumps, std::vector<std::int32_t> order);
 
