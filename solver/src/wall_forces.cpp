@@ -89,16 +89,6 @@ void scatter(Particles& P, Wall& w, WallBatch& b, double dt, WallPartial& sum, V
   b.n = 0;
 }
 
-// A sphere against an infinite plane: Wall::touch's plane case, inline.
-inline bool plane_touch(const Wall& w, const V4& x, V4& n, double& ov) {
-  const double dn = dot(x - w.point, w.normal);
-  if (dn >= x.w || dn <= 0)
-    return false;
-  n = w.normal;
-  ov = x.w - dn;
-  return true;
-}
-
 // Candidates [c0, c1) of wall w: the touching ones through the batch; the others lose their
 // history (and load nothing). `Plane`: w is an infinite plane (its test inline).
 template <bool Plane>
@@ -109,7 +99,7 @@ void wall_range_of(Particles& P, Wall& w, long c0, long c1, const ContactTable& 
     const V4& x = P.pos[i];
     V4 n;
     double ov;
-    if (!(Plane ? plane_touch(w, x, n, ov) : w.touch(x, n, ov))) {
+    if (!(Plane ? w.touch_plane(x, n, ov) : w.touch(x, n, ov))) {
       w.fs[c] = V4{};
       w.mr[c] = V4{};
       if (load)

@@ -25,14 +25,7 @@ bool Wall::touch(const V4& x, V4& n, double& ov) const {
     ov = x.w - dist;
     return true;
   }
-  // A plane is a thin sheet acting on its front side: a centre behind it is not touched (so
-  // planes can stand inside a specimen, as the protective walls around a grid do).
-  const double dn = dot(x - point, normal);
-  if (dn >= x.w || dn <= 0)
-    return false;
-  n = normal;
-  ov = x.w - dn;
-  return true;
+  return touch_plane(x, n, ov);
 }
 
 void make_dead_weight(Wall& w, double load, double mass, double density_scaling) {

@@ -52,6 +52,17 @@ struct Wall {
   // Contact of a sphere (centre x, radius x.w) with the wall: normal from the wall to the
   // sphere and overlap; false when they do not touch.
   bool touch(const V4& x, V4& n, double& overlap) const;
+  // The same for an infinite plane (not finite()), inline for the wall loop. A plane is a thin
+  // sheet acting on its front side: a centre behind it is not touched (so planes can stand
+  // inside a specimen, as the protective walls around a grid do).
+  bool touch_plane(const V4& x, V4& n, double& overlap) const {
+    const double dn = dot(x - point, normal);
+    if (dn >= x.w || dn <= 0)
+      return false;
+    n = normal;
+    overlap = x.w - dn;
+    return true;
+  }
 };
 
 // Makes `w` a dead weight pressed towards the spheres by `load` (N), of `mass` kg (0: the load's
