@@ -56,14 +56,17 @@ std::vector<std::string> free_keys(const Setup& st, const Scene& sc, int saved_a
   return free;
 }
 
-// `identity` without the lines of the protocol keys in `keys`.
-std::string without(const std::string& identity, const std::vector<std::string>& keys) {
+// `identity` without the lines of the protocol keys in `keys` and of the stages after `last`
+// (1-based; a state written by an earlier build lists every stage).
+std::string without(const std::string& identity, const std::vector<std::string>& keys, int last) {
   std::istringstream in(identity);
   std::string out;
   for (std::string l; std::getline(in, l);) {
     bool drop = false;
     for (const auto& k : keys)
       drop = drop || l.rfind("protocol.\"" + k + "\"", 0) == 0;
+    int k = 0;
+    drop = drop || (std::sscanf(l.c_str(), "stage %d =", &k) == 1 && k > last);
     if (!drop)
       out += l + "\n";
   }
@@ -91,7 +94,10 @@ std::string preparation_identity(const Setup& st, const Scene& sc, int saved_aft
   for (const auto& w : st.engine.walls)
     walls += " " + w.name;
   id += "walls =" + walls + "\n";
-  for (size_t k = 0; k < st.stages.size(); ++k)
+  // The stages run and the one the state goes on with; those after it are the continuing
+  // run's (made by its keys: the identity's, or free ones such as the triaxial's cycles).
+  const size_t shown = std::min(st.stages.size(), static_cast<size_t>(saved_after) + 2);
+  for (size_t k = 0; k < shown; ++k)
     id += "stage " + std::to_string(k + 1) + " = " + st.stages[k].name + "\n";
   return id;
 }
@@ -123,7 +129,8 @@ void start_from_state(Setup& st, const Scene& sc, RunProgress& rp) {
     fail(path, "a prepared state without its stage line: not written by this build");
   // A state saved by a build that let fewer keys differ holds lines of keys free here: they may differ.
   const std::string identity = preparation_identity(st, sc, after - 1);
-  load_state(path, st.engine, saved, without(stored, free_keys(st, sc, after - 1)) == identity ? stored : identity);
+  load_state(path, st.engine, saved,
+             without(stored, free_keys(st, sc, after - 1), after + 1) == identity ? stored : identity);
   if (saved.stage >= static_cast<int>(st.stages.size()))
     fail(path, "a state after the last stage: nothing left to run");
   // Continuing with the state's own laws is the uninterrupted run, bit for bit; other laws keep

@@ -163,7 +163,8 @@ TEST_CASE("triaxial, monotonic: the platen at a constant rate under the confinem
   CHECK_FALSE(fs::exists(bad));
 }
 
-TEST_CASE("triaxial, cyclic: one confined specimen loaded with another pulse, the loading's kind is the preparation's",
+TEST_CASE("triaxial, cyclic: one confined specimen loaded with another pulse or more cycles, the loading's kind is the "
+          "preparation's",
           "[verification][protocol]") {
   const auto scene = confined("tri_c", "grid = \"none\"\n");
   const auto state = state_of("tri_c");
@@ -184,15 +185,24 @@ TEST_CASE("triaxial, cyclic: one confined specimen loaded with another pulse, th
     }
   CHECK(qtmax == Approx(80e3).epsilon(0.02));
   CHECK(t1 - t0 == Approx(2 * 0.6).margin(0.03)); // two cycles of 0.4 + 0.2 s, not of the scene's 0.2 + 0.1 s
-  // The number of cycles or the kind of loading changes the stages: refused, nothing written.
+  // More cycles only add stages after the saved one: the first two are those of the scene's
+  // two, bit for bit, and the third settles further.
+  const auto two = (cli_dir() / "tri_c_two.h5").string(), three = (cli_dir() / "tri_c_three.h5").string();
+  r = solver(scene + " -q -o " + two + " --set run.start_from=" + state);
+  REQUIRE(r.code == 0);
+  r = solver(scene + " -q -o " + three + " --set run.start_from=" + state + " --set protocol.cycles=3");
+  INFO(r.err);
+  REQUIRE(r.code == 0);
+  CHECK(report_value(three, "cycles.done [-]") == 3);
+  for (const char* key : {"cycle.1.settlement [m]", "cycle.2.settlement [m]"})
+    CHECK(report_value(three, key) == report_value(two, key));
+  CHECK(report_value(three, "cycle.3.settlement [m]") > report_value(two, "cycle.2.settlement [m]"));
+  // The kind of loading is the preparation's: refused, naming it, nothing written.
   const auto bad = (cli_dir() / "tri_c_bad.h5").string();
-  for (const std::string set : {"protocol.cycles=3", "protocol.loading=monotonic"}) {
-    INFO(set);
-    r = solver(scene + " -q -o " + bad + " --set run.start_from=" + state + " --set " + set);
-    CHECK(r.code != 0);
-    CHECK_THAT(r.err, Contains(set.substr(9, set.find('=') - 9)) || Contains("stage"));
-    CHECK_FALSE(fs::exists(bad));
-  }
+  r = solver(scene + " -q -o " + bad + " --set run.start_from=" + state + " --set protocol.loading=monotonic");
+  CHECK(r.code != 0);
+  CHECK_THAT(r.err, Contains("loading"));
+  CHECK_FALSE(fs::exists(bad));
 }
 
 TEST_CASE("triaxial, cyclic: a load-controlled platen applies the pulse as a force and follows it closer than the servo",

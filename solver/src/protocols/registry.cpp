@@ -15,8 +15,9 @@ constexpr const char* kShearTestKeys = INTERLOCK_NORMAL_LOAD_KEYS;
 constexpr const char* kPullKeys = "pull_rate ramp pull_distance";
 constexpr const char* kShearKeys = "shear_rate ramp shear_distance peak_window shear_frames";
 // The triaxial's cyclic loading acts from the first cycle on, its monotonic loading from the
-// compression on (each is absent from the other's stages, where it never acts).
-constexpr const char* kCyclicKeys = "deviator load_time rest_time platen platen_mass load_mass_scaling";
+// compression on (each is absent from the other's stages, where it never acts); the number of
+// cycles only adds or takes stages after the saved one.
+constexpr const char* kCyclicKeys = "deviator load_time rest_time platen platen_mass load_mass_scaling cycles";
 constexpr const char* kMonotonicKeys = "axial_rate axial_ramp axial_strain peak_window load_mass_scaling";
 // A grid released at the pull takes its pull mass only there.
 const char* pullout_motion_keys(const ParamSet& p) {
