@@ -57,7 +57,8 @@ void declare_triaxial(ParamSet& p) {
          "monotonic loading: the deviator is averaged over this much axial strain before its peak is taken");
   p.choice("platen", "servo", {"servo", "load"},
            "cyclic loading: servo: the platen servos to the confining stress plus the haversine (its gain "
-           "capped by its contacts' stiffness, so a fast pulse lags); load: the platen is loaded by that "
+           "capped by its contacts' stiffness over the step, so a fast pulse lags and a specimen at failure "
+           "settles the faster the shorter the step: compare runs of different steps under load); load: the platen is loaded by that "
            "stress on the membrane's cross-section as a force, a stress-controlled actuator, moving under "
            "it and the specimen's push with platen_mass");
   p.real("platen_mass", "3.5", Dim::None, "", 0, kInf, false,
