@@ -58,9 +58,9 @@ void declare_triaxial(ParamSet& p) {
   p.choice("platen", "servo", {"servo", "load"},
            "cyclic loading: servo: the platen servos to the confining stress plus the haversine (its gain "
            "capped by its contacts' stiffness over the step, so a fast pulse lags and a specimen at failure "
-           "settles the faster the shorter the step: compare runs of different steps under load); load: the platen is loaded by that "
-           "stress on the membrane's cross-section as a force, a stress-controlled actuator, moving under "
-           "it and the specimen's push with platen_mass");
+           "settles the faster the shorter the step: compare runs of different steps under load); load: "
+           "the platen is loaded by that stress on the membrane's cross-section as a force, a "
+           "stress-controlled actuator, moving under it and the specimen's push with platen_mass");
   p.real("platen_mass", "3.5", Dim::None, "", 0, kInf, false,
          "platen = load: the platen's mass, kg (3.5: a 150 mm steel platen 25 mm thick; 0: its confining "
          "load's own, load / 9.81 m/s2); the run's density scaling multiplies it like the spheres'");
