@@ -18,7 +18,7 @@ void Engine::rebuild() {
     double rmax = 0;
     for (const auto& q : p.pos)
       rmax = std::max(rmax, q.w);
-    p.permute(spatial_order(p, 2 * rmax + nl.skin));
+    p.permute(spatial_order(p, 2 * rmax + nl.skin), threads);
   }
   if (bonds_seen_ != bonds_.size())
     refresh_bonded();
@@ -32,7 +32,7 @@ void Engine::rebuild() {
       std::swap(x, y);
     return bonded_.count((static_cast<std::uint64_t>(x) << 32) | y) != 0;
   }, threads, &ranges_);
-  build_wall_candidates(p, walls, nl.skin);
+  build_wall_candidates(p, walls, nl.skin, threads);
   if (blocks_valid_)
     blocks_.place(p);
   clump_members_ = clump_members(p, clumps, clump_memory_order(p, clumps));

@@ -4,7 +4,6 @@
 
 #include <algorithm>
 #include <omp.h>
-#include <unordered_map>
 
 namespace interlock::solver {
 using contact::normal_force;
@@ -60,38 +59,46 @@ ContactSnapshot contact_snapshot(const Particles& P, const NeighborList& nl,
   return c;
 }
 
-void build_wall_candidates(const Particles& p, std::vector<Wall>& walls, double skin) {
-  for (auto& w : walls) {
-    std::unordered_map<std::int32_t, V4> old;
-    for (size_t c = 0; c < w.cand.size(); ++c)
-      if (w.fs[c].w != 0)
-        old[w.cand_id[c]] = w.fs[c];
-    std::unordered_map<std::int32_t, V4> oldm;
-    for (size_t c = 0; c < w.cand.size() && c < w.mr.size(); ++c)
-      if (w.fs[c].w != 0)
-        oldm[w.cand_id[c]] = w.mr[c];
-    w.cand.clear();
-    w.fs.clear();
-    w.mr.clear();
-    w.cand_id.clear();
-    w.point0 = w.point;
-    for (size_t i = 0; w.active && i < p.size(); ++i) {
-      const V4& x = p.pos[i];
-      double gap;
-      if (w.finite()) {
-        gap = norm(x - w.closest(x)) - x.w;
-      } else {
-        const double dn = dot(x - w.point, w.normal);
-        gap = dn > -skin ? dn - x.w : 1e300; // behind the sheet: never a candidate
+void build_wall_candidates(const Particles& p, std::vector<Wall>& walls, double skin, int threads) {
+  // Each wall on its own (a thread each in turn): its spheres within the skin, in index order,
+  // with the histories of those that touched it at the last build (by stable id).
+  const int nw = static_cast<int>(walls.size());
+#pragma omp parallel num_threads(std::max(1, std::min(threads, nw))) if (threads > 1 && nw > 1)
+  {
+    std::vector<std::int32_t> slot(p.index_of.size(), -1); // stable id -> old candidate
+#pragma omp for schedule(dynamic, 1)
+    for (int v = 0; v < nw; ++v) {
+      Wall& w = walls[v];
+      std::vector<V4> fs, mr;
+      std::vector<std::int32_t> ids;
+      fs.swap(w.fs);
+      mr.swap(w.mr);
+      ids.swap(w.cand_id);
+      for (size_t c = 0; c < ids.size(); ++c)
+        if (fs[c].w != 0 && static_cast<size_t>(ids[c]) < slot.size())
+          slot[ids[c]] = static_cast<std::int32_t>(c);
+      w.cand.clear();
+      w.point0 = w.point;
+      for (size_t i = 0; w.active && i < p.size(); ++i) {
+        const V4& x = p.pos[i];
+        double gap;
+        if (w.finite()) {
+          gap = norm(x - w.closest(x)) - x.w;
+        } else {
+          const double dn = dot(x - w.point, w.normal);
+          gap = dn > -skin ? dn - x.w : 1e300; // behind the sheet: never a candidate
+        }
+        if (gap < skin) {
+          w.cand.push_back(static_cast<std::int32_t>(i));
+          w.cand_id.push_back(p.id[i]);
+          const std::int32_t c = slot[p.id[i]];
+          w.fs.push_back(c < 0 ? V4{} : fs[c]);
+          w.mr.push_back(c < 0 || static_cast<size_t>(c) >= mr.size() ? V4{} : mr[c]);
+        }
       }
-      if (gap < skin) {
-        w.cand.push_back(static_cast<std::int32_t>(i));
-        w.cand_id.push_back(p.id[i]);
-        auto it = old.find(p.id[i]);
-        w.fs.push_back(it == old.end() ? V4{} : it->second);
-        auto im = oldm.find(p.id[i]);
-        w.mr.push_back(im == oldm.end() ? V4{} : im->second);
-      }
+      for (std::int32_t id : ids)
+        if (static_cast<size_t>(id) < slot.size())
+          slot[id] = -1;
     }
   }
 }

@@ -28,6 +28,12 @@ bool NeighborList::stale(const Particles& p, const ThreadRanges& r) const {
   return moved != 0;
 }
 
+namespace {
+// How far (a fraction of the step's neighbour entries) the threads' shares may drift before a
+// cut moves: half a per cent of the work against the lines of the spheres a move hands over.
+constexpr double kHold = 0.005;
+} // namespace
+
 void NeighborList::balance(int threads, ThreadRanges& r) const {
   const int n = start.empty() ? 0 : static_cast<int>(start.size()) - 1;
   threads = std::max(1, std::min(threads, n));
@@ -44,13 +50,22 @@ void NeighborList::balance(int threads, ThreadRanges& r) const {
   for (double x : r.rate)
     total += x;
   const bool known = std::all_of(r.rate.begin(), r.rate.end(), [](double x) { return x > 0; });
+  // A cut moves only when the threads' shares are off by more than a few hundredths of a step's
+  // work: each move hands the spheres across it (their lines) to the other core.
+  const bool kept = r.cut.size() == nt + 1 && r.cut.back() == n;
+  std::vector<int> old = kept ? r.cut : std::vector<int>{};
   r.cut.assign(nt + 1, n);
   r.cut[0] = 0;
   const double entries = n > 0 ? start[n] : 0;
+  const double slack = kHold * entries;
   double share = 0;
   for (size_t q = 1; q < nt; ++q) {
     share += known ? r.rate[q - 1] / total : 1.0 / static_cast<double>(nt);
     const auto target = static_cast<std::int32_t>(entries * share);
+    if (kept && old[q] >= r.cut[q - 1] && std::abs(start[old[q]] - target) <= slack) {
+      r.cut[q] = old[q];
+      continue;
+    }
     r.cut[q] = static_cast<int>(std::lower_bound(start.begin() + r.cut[q - 1], start.begin() + n, target) -
                                 start.begin());
   }

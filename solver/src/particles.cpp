@@ -33,19 +33,24 @@ template <class T> void apply(std::vector<T>& v, const std::vector<std::int32_t>
 }
 } // namespace
 
-void Particles::permute(const std::vector<std::int32_t>& order) {
-  apply(pos, order);
-  apply(vel, order);
-  apply(omega, order);
-  apply(force, order);
-  apply(torque, order);
-  apply(fext, order);
-  apply(rot, order);
-  apply(inv_mass_c, order);
-  apply(material, order);
-  apply(body, order);
-  apply(id, order);
-  apply(flags, order);
+void Particles::permute(const std::vector<std::int32_t>& order, int threads) {
+  // The arrays are independent: a thread each in turn (the same result on any count).
+#pragma omp parallel for num_threads(std::max(1, threads)) schedule(dynamic, 1) if (threads > 1)
+  for (int a = 0; a < 12; ++a)
+    switch (a) {
+    case 0: apply(pos, order); break;
+    case 1: apply(vel, order); break;
+    case 2: apply(omega, order); break;
+    case 3: apply(force, order); break;
+    case 4: apply(torque, order); break;
+    case 5: apply(fext, order); break;
+    case 6: apply(rot, order); break;
+    case 7: apply(inv_mass_c, order); break;
+    case 8: apply(material, order); break;
+    case 9: apply(body, order); break;
+    case 10: apply(id, order); break;
+    default: apply(flags, order); break;
+    }
   refresh_index();
 }
 
@@ -80,27 +85,48 @@ std::vector<std::int32_t> spatial_order(const Particles& p, double cell) {
       V4& c = centre[p.body[i]];
       c = {c.x + p.pos[i].x, c.y + p.pos[i].y, c.z + p.pos[i].z, c.w + 1};
     }
-  struct Key {
-    std::uint64_t cell, group;
-    bool operator<(const Key& o) const { return cell != o.cell ? cell < o.cell : group < o.group; }
-  };
-  std::vector<Key> key(n);
+  auto at = [&](double v, int k) { return std::clamp(static_cast<long>((v - lo[k]) / cell), 0L, dim[k] - 1); };
+  std::vector<std::uint64_t> cell_of(n);
   for (size_t i = 0; i < n; ++i) {
     V4 q = p.pos[i];
-    std::uint64_t group = (std::uint64_t{1} << 63) | i;
     if (p.body[i] >= 0) {
       const V4& c = centre[p.body[i]];
       q = {c.x / c.w, c.y / c.w, c.z / c.w, 0};
-      group = (static_cast<std::uint64_t>(p.body[i]) << 32) | i;
     }
-    auto at = [&](double v, int k) {
-      return std::clamp(static_cast<long>((v - lo[k]) / cell), 0L, dim[k] - 1);
-    };
-    key[i] = {static_cast<std::uint64_t>((at(q.z, 2) * dim[1] + at(q.y, 1)) * dim[0] + at(q.x, 0)), group};
+    cell_of[i] = static_cast<std::uint64_t>((at(q.z, 2) * dim[1] + at(q.y, 1)) * dim[0] + at(q.x, 0));
   }
-  std::sort(key.begin(), key.end());
-  for (size_t k = 0; k < n; ++k)
-    order[k] = static_cast<std::int32_t>(key[k].group & 0xffffffffu);
+  // Within a cell: clumps' members by clump, then index; then free spheres by index. Two stable
+  // counting sorts give that order (by clump, then by cell); a grid too sparse for a count
+  // table per cell sorts the keys instead (the same order).
+  std::vector<std::int32_t> by_body(n);
+  {
+    std::vector<std::int32_t> first(centre.size() + 2, 0); // clumps 0.., then the free spheres
+    auto slot = [&](size_t i) { return p.body[i] >= 0 ? static_cast<size_t>(p.body[i]) : centre.size(); };
+    for (size_t i = 0; i < n; ++i)
+      ++first[slot(i) + 1];
+    for (size_t c = 0; c + 1 < first.size(); ++c)
+      first[c + 1] += first[c];
+    for (size_t i = 0; i < n; ++i)
+      by_body[first[slot(i)]++] = static_cast<std::int32_t>(i);
+  }
+  const double cells = static_cast<double>(dim[0]) * static_cast<double>(dim[1]) * static_cast<double>(dim[2]);
+  if (cells <= 8.0 * static_cast<double>(n) + 4096) {
+    std::vector<std::int32_t> first(static_cast<size_t>(cells) + 1, 0);
+    for (size_t i = 0; i < n; ++i)
+      ++first[cell_of[i] + 1];
+    for (size_t c = 0; c + 1 < first.size(); ++c)
+      first[c + 1] += first[c];
+    for (std::int32_t i : by_body)
+      order[first[cell_of[i]]++] = i;
+  } else {
+    std::vector<std::int32_t> rank(n);
+    for (size_t k = 0; k < n; ++k)
+      rank[by_body[k]] = static_cast<std::int32_t>(k);
+    order = by_body;
+    std::sort(order.begin(), order.end(), [&](std::int32_t x, std::int32_t y) {
+      return cell_of[x] != cell_of[y] ? cell_of[x] < cell_of[y] : rank[x] < rank[y];
+    });
+  }
   return order;
 }
 

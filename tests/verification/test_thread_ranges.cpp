@@ -221,3 +221,99 @@ TEST_CASE("the bond blocks change nothing: made again from the records at every 
   CHECK(differ == 0);
   CHECK(loaded > 100); // the records carry the steps' state, not their state at formation
 }
+
+TEST_CASE("the cuts follow the threads' speeds, but stay while the shares drift by less than the hold",
+          "[verification][solver]") {
+  // 1,000 spheres of four entries each; two threads.
+  NeighborList nl;
+  nl.start.resize(1001);
+  for (int i = 0; i <= 1000; ++i)
+    nl.start[i] = 4 * i;
+  ThreadRanges r;
+  nl.balance(2, r);
+  REQUIRE(r.cut == std::vector<int>{0, 500, 1000}); // no speeds yet: equal work
+  // The first thread 0.4 % of the work the faster (a share of 0.501: 2,004 entries where the cut
+  // gives 2,000, within the hold of 20): the cut stays, its spheres' lines with their core.
+  r.busy.clear(), r.work.clear();
+  r.rate = {1.004, 0.996};
+  nl.balance(2, r);
+  CHECK(r.cut == std::vector<int>{0, 500, 1000});
+  // 2 % faster (2,040 entries): the cut moves to the speeds' share.
+  r.rate = {1.02, 0.98};
+  nl.balance(2, r);
+  CHECK(r.cut == std::vector<int>{0, 510, 1000});
+  // Measured speeds move it the same way (smoothed: 0.95 of the old rate, 0.05 of the new).
+  r.rate = {1, 1};
+  r.busy = {1, 1};
+  r.work = {1.8, 0.2};
+  nl.balance(2, r);
+  CHECK(r.rate[0] == Approx(1.04));
+  CHECK(r.cut == std::vector<int>{0, 520, 1000});
+  // Another count of threads or spheres: cut afresh.
+  nl.balance(3, r);
+  CHECK(r.cut.size() == 4);
+}
+
+TEST_CASE("the spatial order: by cell, a clump's members together in their centre's cell, each "
+          "cell's clumps by clump then free spheres by index, whether the cells are many or few",
+          "[verification][solver]") {
+  // The order the rebuild's counting sorts must give: the sort of (cell, group) keys.
+  auto reference = [](const Particles& p, double cell) {
+    double lo[3] = {1e300, 1e300, 1e300}, hi[3] = {-1e300, -1e300, -1e300};
+    std::vector<V4> c;
+    for (size_t i = 0; i < p.size(); ++i) {
+      const double x[3] = {p.pos[i].x, p.pos[i].y, p.pos[i].z};
+      for (int k = 0; k < 3; ++k)
+        lo[k] = std::min(lo[k], x[k]), hi[k] = std::max(hi[k], x[k]);
+      if (p.body[i] >= 0) {
+        c.resize(std::max(c.size(), static_cast<size_t>(p.body[i]) + 1));
+        V4& m = c[p.body[i]];
+        m = {m.x + p.pos[i].x, m.y + p.pos[i].y, m.z + p.pos[i].z, m.w + 1};
+      }
+    }
+    long dim[3];
+    for (int k = 0; k < 3; ++k)
+      dim[k] = static_cast<long>((hi[k] - lo[k]) / cell) + 1;
+    std::vector<std::pair<std::pair<long, std::uint64_t>, std::int32_t>> key;
+    for (size_t i = 0; i < p.size(); ++i) {
+      V4 q = p.pos[i];
+      std::uint64_t group = (std::uint64_t{1} << 63) | i;
+      if (p.body[i] >= 0) {
+        const V4& m = c[p.body[i]];
+        q = {m.x / m.w, m.y / m.w, m.z / m.w, 0};
+        group = (static_cast<std::uint64_t>(p.body[i]) << 32) | i;
+      }
+      const double x[3] = {q.x, q.y, q.z};
+      long at[3];
+      for (int k = 0; k < 3; ++k)
+        at[k] = std::clamp(static_cast<long>((x[k] - lo[k]) / cell), 0L, dim[k] - 1);
+      key.push_back({{(at[2] * dim[1] + at[1]) * dim[0] + at[0], group}, static_cast<std::int32_t>(i)});
+    }
+    std::sort(key.begin(), key.end());
+    std::vector<std::int32_t> order;
+    for (const auto& k : key)
+      order.push_back(k.second);
+    return order;
+  };
+  std::mt19937 rng(3);
+  std::uniform_real_distribution<double> u(0, 1);
+  for (const double spread : {0.05, 50.0}) { // a packed box (a count per cell), two far groups (a sort)
+    INFO("spread " << spread << " m");
+    Particles p;
+    for (int i = 0; i < 3000; ++i) {
+      const double far = i % 2 ? spread : 0;
+      const int body = i < 1200 ? (i * 7919) % 150 : -1; // members scattered over the indices
+      p.add({far + 0.05 * u(rng), 0.05 * u(rng), 0.05 * u(rng), 0}, 0.001, 1e-5, 0, body);
+    }
+    const auto order = spatial_order(p, 0.004);
+    CHECK(order == reference(p, 0.004));
+    // Members of one clump next to each other.
+    std::vector<int> runs(150, 0);
+    for (size_t k = 0; k < order.size(); ++k) {
+      const int b = p.body[order[k]];
+      if (b >= 0 && (k == 0 || p.body[order[k - 1]] != b))
+        ++runs[b];
+    }
+    CHECK(std::count(runs.begin(), runs.end(), 1) == 150);
+  }
+}

@@ -109,7 +109,7 @@ struct ContactSnapshot {
 ContactSnapshot contact_snapshot(const Particles& p, const NeighborList& nl,
                                  const std::vector<Wall>& walls, const ContactTable& t);
 
-void build_wall_candidates(const Particles& p, std::vector<Wall>& walls, double skin);
+void build_wall_candidates(const Particles& p, std::vector<Wall>& walls, double skin, int threads = 1);
 // Adds the walls' contact forces to the spheres, and their reactions to Wall::force (summed in
 // candidate order: the same for any ranges).
 void wall_forces(Particles& p, std::vector<Wall>& walls, const ContactTable& t, double dt,

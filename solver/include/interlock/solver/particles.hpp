@@ -27,8 +27,8 @@ struct Particles {
 
   size_t size() const { return pos.size(); }
   void add(const V4& p, double radius, double m, int material_id, int body_id, std::uint8_t f = 0);
-  // Reorders every array by `order` (new index k holds old index order[k]).
-  void permute(const std::vector<std::int32_t>& order);
+  // Reorders every array by `order` (new index k holds old index order[k]), on up to `threads`.
+  void permute(const std::vector<std::int32_t>& order, int threads = 1);
   // index_of[id] = current index (refreshed after each permutation)
   std::vector<std::int32_t> index_of;
   void refresh_index();
