@@ -87,7 +87,8 @@ TEST_CASE("triaxial, reduced: confinement, two load cycles, settlement per cycle
       }
     }
     CHECK(qtmax == Approx(100e3).epsilon(0.02));
-    // The platen lags the pulse: this packing of scaled mass takes time to compress (docs/protocols.md).
+    // The measured deviator of the pulse's order: the loaded platen and this packing of scaled
+    // mass follow it with their inertia (docs/protocols.md).
     CHECK(qmax > 0.5 * 100e3);
     CHECK(qmax < 1.1 * 100e3);
     // Permanent settlement after each cycle: finite, downwards, accumulating.
@@ -230,7 +231,7 @@ TEST_CASE("triaxial, cyclic: a load-controlled platen applies the pulse as a for
     CHECK(qtmax == Approx(100e3).epsilon(0.02)); // the target is logged for either platen
     return qmax;
   };
-  const double servo = peak("tri_L_servo", "");
+  const double servo = peak("tri_L_servo", "--set protocol.platen=servo");
   const double load = peak("tri_L_load", "--set protocol.platen=load");
   WARN("peak measured deviator against 100 kPa: servo " << servo << " Pa, load-controlled " << load << " Pa");
   CHECK(load == Approx(100e3).epsilon(0.15));

@@ -55,12 +55,12 @@ void declare_triaxial(ParamSet& p) {
   p.real("axial_strain", "0.08", Dim::None, "", 0, 0.5, true, "monotonic loading: the test ends at this axial strain");
   p.real("peak_window", "0.003", Dim::None, "", 0, 0.5, false,
          "monotonic loading: the deviator is averaged over this much axial strain before its peak is taken");
-  p.choice("platen", "servo", {"servo", "load"},
-           "cyclic loading: servo: the platen servos to the confining stress plus the haversine (its gain "
-           "capped by its contacts' stiffness over the step, so a fast pulse lags and a specimen at failure "
-           "settles the faster the shorter the step: compare runs of different steps under load); load: "
-           "the platen is loaded by that stress on the membrane's cross-section as a force, a "
-           "stress-controlled actuator, moving under it and the specimen's push with platen_mass");
+  p.choice("platen", "load", {"load", "servo"},
+           "cyclic loading: load: the platen is loaded by the confining stress plus the haversine on the "
+           "membrane's cross-section as a force, a stress-controlled actuator as in seed 004's test, moving "
+           "under it and the specimen's push with platen_mass; servo: the platen servos to that stress (its "
+           "gain capped by its contacts' stiffness over the step, so a fast pulse lags and a specimen at "
+           "failure settles the faster the shorter the step: compare runs of different steps under load)");
   p.real("platen_mass", "3.5", Dim::None, "", 0, kInf, false,
          "platen = load: the platen's mass, kg (3.5: a 150 mm steel platen 25 mm thick; 0: its confining "
          "load's own, load / 9.81 m/s2); the run's density scaling multiplies it like the spheres'");
