@@ -108,6 +108,11 @@ void H5File::remove(const std::string& path) {
     H5Ldelete(id_, path.c_str(), H5P_DEFAULT);
 }
 
+void H5File::flush() {
+  if (H5Fflush(id_, H5F_SCOPE_GLOBAL) < 0)
+    fail(path_, "could not be written to the disk");
+}
+
 H5File::H5File(H5File&& o) noexcept : id_(o.id_), path_(std::move(o.path_)) { o.id_ = -1; }
 
 H5File::~H5File() {

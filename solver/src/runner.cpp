@@ -15,6 +15,7 @@
 #include <chrono>
 #include <cmath>
 #include <cstdio>
+#include <cstdlib>
 #include <filesystem>
 #include <fmt/format.h>
 #include <fstream>
@@ -78,7 +79,7 @@ void write_series(H5File& f, const RunProgress& rp) {
   f.write("/series/values", rp.series, rp.series_names.size());
 }
 
-void write_frame(H5File& f, const Engine& e, long index) {
+RunFrame make_frame(const Engine& e) {
   RunFrame fr;
   fr.time = e.time;
   fr.step = static_cast<double>(e.steps);
@@ -117,7 +118,7 @@ void write_frame(H5File& f, const Engine& e, long index) {
     fr.wpoint.push_back(v(w.point));
     fr.wforce.push_back(v(w.force));
   }
-  write_run_frame(f, index, fr);
+  return fr;
 }
 
 // The VTK frame k of a run's `--vtk` folder (the .pvd lists them by these names).
@@ -284,8 +285,20 @@ int run_scene(const Scene& sc, const RunOptions& o) {
       break;
     f.remove(g);
   }
+  f.flush();
+  // With checkpoints the run file is written only at them (the frames since the last one, the
+  // series) and flushed before the checkpoint is: a killed run's file is then the one its
+  // checkpoint describes, not one whose library buffers died with it.
+  std::vector<std::pair<long, RunFrame>> pending;
+  auto write_pending = [&] {
+    for (const auto& [k, fr] : pending)
+      write_run_frame(f, k, fr);
+    pending.clear();
+  };
   auto frame = [&] {
-    write_frame(f, e, rp.frames);
+    pending.emplace_back(rp.frames, make_frame(e));
+    if (st.checkpoint_dt <= 0)
+      write_pending();
     if (!o.vtk_dir.empty())
       write_vtk_frame(o.vtk_dir, e, rp.frames);
     ++rp.frames;
@@ -336,7 +349,9 @@ int run_scene(const Scene& sc, const RunOptions& o) {
       }
       if (st.checkpoint_dt > 0 && e.time >= rp.next_checkpoint + st.checkpoint_dt - eps * e.dt) {
         rp.next_checkpoint = e.time;
+        write_pending();
         write_series(f, rp);
+        f.flush();
         rp.report = st.report;
         save_checkpoint(ckpt, e, rp, sc.text);
       }
@@ -353,10 +368,8 @@ int run_scene(const Scene& sc, const RunOptions& o) {
                                  nstages > 1 ? fmt::format("stage {}/{}, ", rp.stage + 1, nstages) : "",
                                  rp.step, e.time, ts, limit, s.name, rate, (limit - ts) / e.dt / rate, e.unbalanced_force_ratio(), e.threads);
       }
-      if (o.stop_after_steps >= 0 && rp.step - first_step >= o.stop_after_steps) {
-        discard.armed = false;
-        return 3; // as if killed: the partial file and the checkpoint stay
-      }
+      if (o.stop_after_steps >= 0 && rp.step - first_step >= o.stop_after_steps)
+        std::_Exit(3); // as if killed: nothing closed or flushed, the partial file and the checkpoint stay
     }
     if (s.leave)
       s.leave(st);
@@ -381,6 +394,7 @@ int run_scene(const Scene& sc, const RunOptions& o) {
       break;
     }
   }
+  write_pending();
   write_series(f, rp);
   write_final(f, st);
   file.reset();

@@ -140,6 +140,21 @@ TEST_CASE("a killed run resumes from its checkpoint and ends bit-identical", "[v
     CHECK(last_positions(cut) == last_positions(full));
     CHECK(column(cut, "kinetic_energy [J]") == column(full, "kinetic_energy [J]"));
     CHECK_FALSE(fs::exists(cut + ".checkpoint"));
+    // Every frame, those written before the kill too: the same count, times and states.
+    const auto frames = [](const std::string& run) {
+      const auto f = interlock::H5File::open(run);
+      std::vector<double> t;
+      for (int k = 0;; ++k) {
+        const std::string g = "/frames/" + std::string(6 - std::to_string(k).size(), '0') + std::to_string(k);
+        if (!f.exists(g))
+          break;
+        t.push_back(f.attr_number(g, "time"));
+        t.push_back(f.read_f64(g + "/spheres/position").at(0));
+      }
+      return t;
+    };
+    CHECK(frames(full).size() >= 8);
+    CHECK(frames(cut) == frames(full));
   }
 }
 

@@ -13,6 +13,7 @@ public:
   static H5File open(const std::string& path);
   static H5File open_rw(const std::string& path);
   void remove(const std::string& path); // unlink a dataset or group if present
+  void flush();                         // everything written so far onto the disk
   H5File(H5File&& o) noexcept;
   H5File& operator=(H5File&&) = delete;
   H5File(const H5File&) = delete;
