@@ -50,11 +50,12 @@ void NeighborList::balance(int threads, ThreadRanges& r) const {
   for (double x : r.rate)
     total += x;
   const bool known = std::all_of(r.rate.begin(), r.rate.end(), [](double x) { return x > 0; });
-  // A cut moves only when the threads' shares are off by more than a few hundredths of a step's
-  // work: each move hands the spheres across it (their lines) to the other core.
+  // A cut moves only when the threads' shares are off by more than kHold of a step's work: each
+  // move hands the spheres across it (their lines) to the other core. (Cut q is read as it was
+  // before it is set: the loop sets them in order.)
   const bool kept = r.cut.size() == nt + 1 && r.cut.back() == n;
-  std::vector<int> old = kept ? r.cut : std::vector<int>{};
-  r.cut.assign(nt + 1, n);
+  if (!kept)
+    r.cut.assign(nt + 1, n);
   r.cut[0] = 0;
   const double entries = n > 0 ? start[n] : 0;
   const double slack = kHold * entries;
@@ -62,10 +63,8 @@ void NeighborList::balance(int threads, ThreadRanges& r) const {
   for (size_t q = 1; q < nt; ++q) {
     share += known ? r.rate[q - 1] / total : 1.0 / static_cast<double>(nt);
     const auto target = static_cast<std::int32_t>(entries * share);
-    if (kept && old[q] >= r.cut[q - 1] && std::abs(start[old[q]] - target) <= slack) {
-      r.cut[q] = old[q];
+    if (kept && r.cut[q] >= r.cut[q - 1] && std::abs(start[r.cut[q]] - target) <= slack)
       continue;
-    }
     r.cut[q] = static_cast<int>(std::lower_bound(start.begin() + r.cut[q - 1], start.begin() + n, target) -
                                 start.begin());
   }

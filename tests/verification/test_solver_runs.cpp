@@ -3,6 +3,7 @@
 #include "../unit/cli_helpers.hpp"
 #include "run_helpers.hpp"
 #include "interlock/core/h5.hpp"
+#include "interlock/core/run_io.hpp"
 #include "interlock/core/specimen_io.hpp"
 #include "interlock/gridgen/generate.hpp"
 #include "interlock/solver/thread_share.hpp"
@@ -145,7 +146,7 @@ TEST_CASE("a killed run resumes from its checkpoint and ends bit-identical", "[v
       const auto f = interlock::H5File::open(run);
       std::vector<double> t;
       for (int k = 0;; ++k) {
-        const std::string g = "/frames/" + std::string(6 - std::to_string(k).size(), '0') + std::to_string(k);
+        const std::string g = interlock::frame_group(k);
         if (!f.exists(g))
           break;
         t.push_back(f.attr_number(g, "time"));
