@@ -253,6 +253,10 @@ herr_t collect_name(hid_t, const char* name, const H5A_info_t*, void* data) {
   static_cast<std::vector<std::string>*>(data)->emplace_back(name);
   return 0;
 }
+herr_t collect_link(hid_t, const char* name, const H5L_info_t*, void* data) {
+  static_cast<std::vector<std::string>*>(data)->emplace_back(name);
+  return 0;
+}
 } // namespace
 
 std::vector<std::string> H5File::attr_names(const std::string& obj) const {
@@ -265,6 +269,17 @@ std::vector<std::string> H5File::attr_names(const std::string& obj) const {
     H5Aiterate2(o, H5_INDEX_NAME, H5_ITER_INC, &idx, collect_name, &names);
   }
   H5Oclose(o);
+  return names;
+}
+
+std::vector<std::string> H5File::members(const std::string& group) const {
+  std::vector<std::string> names;
+  if (!exists(group))
+    return names;
+  const hid_t g = open_obj(id_, path_, group);
+  hsize_t idx = 0;
+  H5Literate(g, H5_INDEX_NAME, H5_ITER_INC, &idx, collect_link, &names);
+  H5Oclose(g);
   return names;
 }
 

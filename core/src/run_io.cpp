@@ -86,8 +86,17 @@ void write_run_frame(H5File& f, long index, const RunFrame& fr) {
   f.write(g + "/walls/force", flat(fr.wforce, fr.wpoint.size()), 3);
 }
 
-RunFrame read_run_frame(const H5File& f, long index) {
-  const std::string g = frame_group(index);
+RunFrame read_run_frame(const H5File& f, long index) { return read_run_frame(f, frame_group(index)); }
+
+std::vector<std::string> run_frame_groups(const H5File& f) {
+  std::vector<std::string> out;
+  for (const auto& m : f.members("/frames"))
+    if (m.size() == 6 && m.find_first_not_of("0123456789") == std::string::npos)
+      out.push_back("/frames/" + m); // name order is index order at six digits
+  return out;
+}
+
+RunFrame read_run_frame(const H5File& f, const std::string& g) {
   if (!f.exists(g))
     fail(f.path(), "missing group " + g);
   RunFrame fr;

@@ -7,7 +7,6 @@
 #include "interlock/core/specimen_io.hpp"
 
 #include <cmath>
-#include <fmt/format.h>
 #include <sstream>
 
 namespace interlock::postproc {
@@ -49,12 +48,7 @@ const std::string& Series::full_name(const std::string& name, const std::string&
 RunFile::RunFile(const std::string& path) : path_(path) {
   const H5File f = H5File::open(path);
   read_provenance(f, "interlock.run");
-  for (int k = 0;; ++k) {
-    const std::string g = fmt::format("/frames/{:06d}", k);
-    if (!f.exists(g))
-      break;
-    frame_names_.push_back(g);
-  }
+  frame_names_ = run_frame_groups(f);
 }
 
 double RunFile::frame_time(size_t k) const {
@@ -81,7 +75,7 @@ Frame RunFile::frame(size_t k) const {
   if (k >= frame_names_.size())
     fail(path_, "frame", std::to_string(k),
          "no such frame (the run has " + std::to_string(frame_names_.size()) + ")");
-  return read_run_frame(H5File::open(path_), static_cast<long>(k));
+  return read_run_frame(H5File::open(path_), frame_names_[k]);
 }
 
 std::vector<std::pair<std::string, double>> RunFile::report() const {

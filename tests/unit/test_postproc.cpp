@@ -427,3 +427,31 @@ TEST_CASE("a run file without its series group is refused naming the group", "[p
   CHECK(lines(r.err) == 1);
   CHECK_THAT(r.err, Contains("missing group /series"));
 }
+
+TEST_CASE("a run whose frame numbering has a gap is read from the frames it holds", "[postproc]") {
+  // A run killed before its frames were flushed (docs/formats.md) can lack its first frames.
+  const auto p = (cli_dir() / "gap.h5").string();
+  std::vector<Frame> frames(4);
+  for (size_t k = 0; k < frames.size(); ++k) {
+    frames[k].time = 0.5 * static_cast<double>(k);
+    frames[k].pos = {{0.01 * static_cast<double>(k), 0, 0}};
+    frames[k].radius = {0.005};
+    frames[k].flags = {0};
+  }
+  Series s;
+  s.names = {"time [s]"};
+  s.values = {0, 1.5};
+  write_run_file(p, frames, s, {}, {"agg"});
+  {
+    H5File f = H5File::open_rw(p);
+    f.remove("/frames/000000");
+    f.remove("/frames/000002");
+  }
+  const RunFile r(p);
+  REQUIRE(r.frames() == 2);
+  CHECK(r.frame_time(0) == 0.5);
+  CHECK(r.frame(1).time == 1.5);
+  CHECK(r.frame(1).pos[0][0] == Approx(0.03));
+  CHECK(r.frame_at(1.4) == 1);
+  CHECK_THROWS_WITH(r.frame(2), Contains("the run has 2"));
+}

@@ -37,6 +37,8 @@ public:
   double attr_number(const std::string& obj, const std::string& name) const;
   bool has_attr(const std::string& obj, const std::string& name) const;
   std::vector<std::string> attr_names(const std::string& obj) const;
+  // The names of a group's members in name order; empty when the group does not exist.
+  std::vector<std::string> members(const std::string& group) const;
 
   const std::string& path() const { return path_; }
 

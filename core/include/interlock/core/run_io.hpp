@@ -37,5 +37,9 @@ std::string frame_group(long index); // "/frames/NNNNNN"
 // Missing per-sphere arrays (velocity, flags, ...) are written as zeros (body as -1).
 void write_run_frame(H5File& f, long index, const RunFrame& fr);
 RunFrame read_run_frame(const H5File& f, long index);
+RunFrame read_run_frame(const H5File& f, const std::string& group);
+// The file's frame groups in order ("/frames/000000", ...): every member of /frames named by its
+// six-digit index, so a file whose numbering has gaps still lists what it holds.
+std::vector<std::string> run_frame_groups(const H5File& f);
 
 } // namespace interlock
