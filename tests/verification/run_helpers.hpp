@@ -1,6 +1,7 @@
 #pragma once
 // Reading a solver run in tests: a time-series column, the last frame's positions, a report figure.
 #include "interlock/core/h5.hpp"
+#include "interlock/core/run_io.hpp"
 
 #include <catch2/catch.hpp>
 #include <sstream>
@@ -8,14 +9,8 @@
 #include <vector>
 
 inline std::string last_frame(const interlock::H5File& f) {
-  std::string last;
-  for (int k = 0; k < 1000; ++k) {
-    const std::string g = "/frames/" + std::string(6 - std::to_string(k).size(), '0') + std::to_string(k);
-    if (!f.exists(g))
-      break;
-    last = g;
-  }
-  return last;
+  const auto groups = interlock::run_frame_groups(f);
+  return groups.empty() ? std::string{} : groups.back();
 }
 
 inline std::vector<double> last_positions(const std::string& run) {
