@@ -278,13 +278,11 @@ int run_scene(const Scene& sc, const RunOptions& o) {
   std::optional<H5File> file;
   file.emplace(H5File::open_rw(partial));
   H5File& f = *file;
-  // A resumed run rewrites whatever was written after its checkpoint.
-  for (long k = rp.frames;; ++k) {
-    const std::string g = frame_group(k);
-    if (!f.exists(g))
-      break;
-    f.remove(g);
-  }
+  // A resumed run rewrites whatever was written after its checkpoint: every frame from the
+  // checkpoint's count on, whether or not the numbering has gaps.
+  for (const auto& g : run_frame_groups(f))
+    if (std::stol(g.substr(g.rfind('/') + 1)) >= rp.frames)
+      f.remove(g);
   f.flush();
   // With checkpoints the run file is written only at them (the frames since the last one, the
   // series) and flushed before the checkpoint is: a killed run's file is then the one its

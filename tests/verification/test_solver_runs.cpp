@@ -135,9 +135,23 @@ TEST_CASE("a killed run resumes from its checkpoint and ends bit-identical", "[v
     CHECK(k.code == 3);
     CHECK_FALSE(fs::exists(cut)); // no final file from a killed run
     CHECK(fs::exists(cut + ".checkpoint"));
+    // Frames in the partial file beyond its checkpoint's, with a gap before them (as an older
+    // solver's killed run could leave): the resumed run replaces or removes them all.
+    const auto full_frames = interlock::run_frame_groups(interlock::H5File::open(full)).size();
+    {
+      auto f = interlock::H5File::open_rw(cut + ".partial");
+      const auto held = interlock::run_frame_groups(f).size();
+      REQUIRE(held + 1 < full_frames);
+      for (size_t k : {held + 1, full_frames + 5}) {
+        const auto g = interlock::frame_group(static_cast<long>(k));
+        f.write(g + "/spheres/position", std::vector<double>{-1, -1, -1}, 3);
+        f.attr(g, "time", -1.0);
+      }
+    }
     const Run r = solver(sc + " -q -o " + cut + " --resume");
     INFO(r.err);
     REQUIRE(r.code == 0);
+    CHECK(interlock::run_frame_groups(interlock::H5File::open(cut)).size() == full_frames);
     CHECK(last_positions(cut) == last_positions(full));
     CHECK(column(cut, "kinetic_energy [J]") == column(full, "kinetic_energy [J]"));
     CHECK_FALSE(fs::exists(cut + ".checkpoint"));
