@@ -7,6 +7,7 @@
 #include "interlock/postproc/diagnose/diagnose.hpp"
 
 #include <iostream>
+#include <tuple>
 
 int main(int argc, char** argv) {
   using namespace interlock;
@@ -18,7 +19,7 @@ int main(int argc, char** argv) {
   app.require_subcommand(1);
   Options o;
   std::string run_path, slice = "5 mm", section_y = "0 m", section_half = "10 mm", zlo, zhi,
-                        grid_z, d50, height_bin = "10 mm";
+                        grid_z, d50, height_bin = "10 mm", voxel, xlo, xhi, ylo, yhi, cyl;
   for (const auto& a : analyses()) {
     auto* s = app.add_subcommand(a.name, a.doc);
     s->add_option("run", run_path, "run file (run.h5)")->required();
@@ -44,6 +45,15 @@ int main(int argc, char** argv) {
       s->add_option("--unit", o.unit, "length unit of profile and curvature: mm or m")->capture_default_str();
       s->add_option("--grid-z", grid_z, "grid level (default: mean height of the grid spheres)");
       s->add_option("--d50", d50, "D50 for thickness in D50 (default: mean sphere diameter)");
+    }
+    if (n == "porosity") {
+      s->add_option("--slice", slice, "slice thickness")->capture_default_str();
+      s->add_option("--voxel", voxel, "spacing of the points tested (default: the smallest aggregate radius / 8)");
+      for (auto [flag, var, what] : {std::tuple{"--x-lo", &xlo, "lowest x"}, {"--x-hi", &xhi, "highest x"},
+                                     {"--y-lo", &ylo, "lowest y"}, {"--y-hi", &yhi, "highest y"},
+                                     {"--z-lo", &zlo, "lowest z"}, {"--z-hi", &zhi, "highest z"}})
+        s->add_option(flag, *var, std::string("region: ") + what + " (default: the aggregate's extent)");
+      s->add_option("--radius", cyl, "region: the cylinder of this radius about the region's centre line (a triaxial specimen)");
     }
     if (n == "resistance") {
       s->add_option("--alpha-c", o.alpha_c_deg, "critical angle, degrees")->capture_default_str();
@@ -109,6 +119,11 @@ int main(int argc, char** argv) {
     o.section_y = parse_quantity(section_y, Dim::Length, "m", cl + " --section-y");
     o.section_half = parse_quantity(section_half, Dim::Length, "m", cl + " --half");
     o.height_bin = parse_quantity(height_bin, Dim::Length, "m", cl + " --height-bin");
+    for (auto [text, var, flag] : {std::tuple{&xlo, &o.x_lo, "--x-lo"}, {&xhi, &o.x_hi, "--x-hi"},
+                                   {&ylo, &o.y_lo, "--y-lo"}, {&yhi, &o.y_hi, "--y-hi"},
+                                   {&voxel, &o.voxel, "--voxel"}, {&cyl, &o.cyl_radius, "--radius"}})
+      if (!text->empty())
+        *var = parse_quantity(*text, Dim::Length, "m", cl + " " + flag);
     if (!zlo.empty())
       o.z_lo = parse_quantity(zlo, Dim::Length, "m", cl + " --z-lo");
     if (!zhi.empty())

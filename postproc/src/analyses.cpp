@@ -5,6 +5,7 @@
 #include "interlock/postproc/fields.hpp"
 #include "interlock/postproc/grid_analyses.hpp"
 #include "interlock/postproc/output.hpp"
+#include "interlock/postproc/porosity.hpp"
 #include "interlock/postproc/resistance.hpp"
 #include "interlock/postproc/roses.hpp"
 #include "interlock/postproc/shear_band.hpp"
@@ -258,6 +259,56 @@ void run_shear_band(const RunFile& r, const Options& o, std::vector<std::string>
     std::cout << "shear-band: " << t.comments[1] << "\n";
 }
 
+void run_porosity(const RunFile& r, const Options& o, std::vector<std::string>& w) {
+  const size_t k = pick_frame(r, o);
+  const Frame f = r.frame(k);
+  // The aggregate's extent (free spheres, not the grid's) bounds the region's open sides.
+  double lo[3] = {1e300, 1e300, 1e300}, hi[3] = {-1e300, -1e300, -1e300}, rmin = 1e300;
+  std::vector<Vec3> c;
+  std::vector<double> rad;
+  std::vector<std::int8_t> grid;
+  for (size_t i = 0; i < f.pos.size(); ++i) {
+    if ((f.flags[i] & 1) && !(f.flags[i] & 2))
+      continue; // fixed spheres (a platen, a clamp's) are not the specimen
+    c.push_back(f.pos[i]);
+    rad.push_back(f.radius[i]);
+    grid.push_back((f.flags[i] & 2) ? 1 : 0);
+    if (grid.back())
+      continue;
+    rmin = std::min(rmin, f.radius[i]);
+    for (int d = 0; d < 3; ++d) {
+      lo[d] = std::min(lo[d], f.pos[i][d] - f.radius[i]);
+      hi[d] = std::max(hi[d], f.pos[i][d] + f.radius[i]);
+    }
+  }
+  if (rmin == 1e300)
+    fail(r.path(), "frame", std::to_string(k), "holds no aggregate spheres");
+  auto side = [](double given, double extent) { return std::abs(given) < 1e299 ? given : extent; };
+  PorosityRegion g{side(o.x_lo, lo[0]), side(o.x_hi, hi[0]), side(o.y_lo, lo[1]), side(o.y_hi, hi[1]),
+                   side(o.z_lo, lo[2]), side(o.z_hi, hi[2]), o.cyl_radius};
+  const double voxel = o.voxel > 0 ? o.voxel : 0.125 * rmin;
+  const PorosityProfile p = porosity_profile(c, rad, grid, g, o.slice, voxel);
+  Table t;
+  t.header = {"z_lo [m]", "z_hi [m]", "z [m]", "solid_fraction [-]", "porosity [-]", "grid_solid_fraction [-]"};
+  t.comments = {fmt::format("frame {} at t = {:g} s; region x {:.6g}..{:.6g}, y {:.6g}..{:.6g}, z {:.6g}..{:.6g} m{}", k,
+                            f.time, g.x0, g.x1, g.y0, g.y1, g.z0, g.z1,
+                            g.radius > 0 ? fmt::format(", within radius {:.6g} m of its centre line", g.radius) : ""),
+                fmt::format("the spheres' union tested at {} points {:.4g} mm apart; aggregate solid fraction over the region "
+                            "{:.4f} (porosity {:.4f})", p.points, voxel * 1e3, p.solid_all, 1 - p.solid_all)};
+  for (size_t s = 0; s < p.z_lo.size(); ++s)
+    t.rows.push_back({p.z_lo[s], p.z_hi[s], 0.5 * (p.z_lo[s] + p.z_hi[s]), p.solid[s], 1 - p.solid[s], p.grid_solid[s]});
+  const auto csv = out(o, "porosity.csv");
+  write_csv(csv, t);
+  emit(w, csv);
+  const auto png = out(o, "porosity.png");
+  write_lines(png, t, {{"aggregate", 3, 2, ""}, {"grid", 5, 2, ""}},
+              fmt::format("solid fraction against height, t = {:g} s (aggregate {:.3f} over the region)", f.time, p.solid_all),
+              "linespoints");
+  emit(w, png);
+  if (!o.quiet)
+    std::cout << "porosity: " << t.comments[1] << "\n";
+}
+
 void run_resistance(const RunFile& r, const Options& o, std::vector<std::string>& w) {
   const GridTags g = r.grid(o.grid);
   const Series s = r.series();
@@ -409,6 +460,7 @@ const std::vector<Analysis>& analyses() {
       {"roses", "contact-normal and normal-force roses with 2nd-order Fourier fits, fabric tensor", run_roses},
       {"shear-band", "displacement profile, spline curvature, band edges and thickness (seeds 000, 001)", run_shear_band},
       {"resistance", "PR_g, FR_gs, FR_s and their shares over the test (seed 001 eqs 18-19)", run_resistance},
+      {"porosity", "solid fraction and porosity in horizontal slices, aggregate and grid (a prepared specimen's homogeneity)", run_porosity},
       {"fields", "section displacements, wall force against height, plate settlement and tilt (seed 002)", run_fields},
       {"curves", "any logged series against any other", run_curves},
       {"report", "the figures a protocol run measured (density, peak force, J2%, ...) as CSV", run_report},
