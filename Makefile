@@ -61,6 +61,10 @@ SHEAR_APERTURES_paper = 8x7
 # height), mean displacements in slices of half a D50 (thinner slices are noise to the curvature).
 SHEAR_BAND_small = --grid-z 100mm --d50 20mm --slice 10mm
 SHEAR_BAND_paper = --grid-z 200mm --d50 16.8mm --slice 8.4mm
+# The specimen's solid fraction by height as the shear starts (postproc porosity), over the upper
+# box's plan: the lower box's overhang is empty above the shear plane.
+SHEAR_POROSITY_small = --x-lo 30mm --x-hi 180mm
+SHEAR_POROSITY_paper = --x-lo 30mm --x-hi 330mm
 # Aperture extension: GRID on the command line applies; otherwise seed 001's 40 mm grid.
 EXT_GRID = $(if $(filter command line,$(origin GRID)),$(GRID),seed001-biaxial40)
 EXT_SIZE_small = --set run.density_scaling=1e4
@@ -87,6 +91,8 @@ CYCLES_paper = 100
 TRI_SIZE_small = examples/06-triaxial/scene.toml
 TRI_SIZE_paper = examples/06-triaxial/scene.toml --set protocol.radius=152.5mm --set protocol.height=610mm \
   --set protocol.d50=40mm
+TRI_RADIUS_small = 75mm
+TRI_RADIUS_paper = 152.5mm
 TRI_APERTURES_small = 4x3
 TRI_APERTURES_paper = 8x6
 # Pullout in ballast: the triangular and the square grid of seed 003 in the same box.
@@ -155,7 +161,8 @@ demo: build
 	$(MAKE) --no-print-directory pullout STRESSES=25 PULL_THREADS=$(JOBS)
 	$(BUILD)/postproc/postproc roses $(OUT)/pullout/25kPa/run.h5 --contacts aggregate -o $(OUT)/pullout/25kPa -q
 	@echo "demo: out/pullout/grid.png (the grid), out/pullout/25kPa/curve.png (pullout force against"
-	@echo "      clamp displacement), roses and report.csv there, vtk/run.pvd for ParaView"
+	@echo "      clamp displacement), roses, porosity.png (solid fraction by height) and report.csv there,"
+	@echo "      vtk/run.pvd for ParaView"
 
 rib-tension: build
 	@[ -n "$(RIB_SIZE_$(SIZE))" ] || { echo "SIZE must be small or paper, not '$(SIZE)'"; exit 2; }
@@ -223,6 +230,7 @@ $(OUT)/pullout/%kPa/report.csv: $(OUT)/pullout/inputs.stamp
 	  -o $(OUT)/pullout/$*kPa -q
 	$(BUILD)/postproc/postproc rib-strain $(OUT)/pullout/$*kPa/run.h5 --stage pull -o $(OUT)/pullout/$*kPa -q
 	$(BUILD)/postproc/postproc junction-strain $(OUT)/pullout/$*kPa/run.h5 --stage pull -o $(OUT)/pullout/$*kPa -q
+	$(BUILD)/postproc/postproc porosity $(OUT)/pullout/$*kPa/run.h5 --stage normal.load -o $(OUT)/pullout/$*kPa -q
 	$(BUILD)/postproc/postproc report $(OUT)/pullout/$*kPa/run.h5 -o $(OUT)/pullout/$*kPa -q
 
 # Direct shear, the aggregate alone (soil-*) and the grid-aggregate interface (grid-*) at each
@@ -266,6 +274,7 @@ shear-run:
 	mv $(RUN)/curve.csv $(RUN)/vertical.csv && mv $(RUN)/curve.png $(RUN)/vertical.png
 	$(BUILD)/postproc/postproc shear-band $(RUN)/run.h5 --stage shear $(SHEAR_BAND_$(SIZE)) -o $(RUN) -q
 	$(BUILD)/postproc/postproc roses $(RUN)/run.h5 --stage shear --contacts aggregate -o $(RUN) -q
+	$(BUILD)/postproc/postproc porosity $(RUN)/run.h5 --stage normal.load $(SHEAR_POROSITY_$(SIZE)) -o $(RUN) -q
 	$(if $(GRIDRUN),$(BUILD)/postproc/postproc resistance $(RUN)/run.h5 --stage shear --total-series shear.force \
 	  --clamp-series grid.clamp_force -o $(RUN) -q)
 	$(BUILD)/postproc/postproc report $(RUN)/run.h5 -o $(RUN) -q
@@ -360,6 +369,7 @@ triaxial-run:
 	  --set protocol.confining_stress=$(CONFINING)kPa --set protocol.cycles=$(CYCLES_$(SIZE)) --set protocol.seed=$(SEED) $(EXTRA) \
 	  $(TRI_SET) --vtk $(RUN)/vtk
 	$(BUILD)/postproc/postproc curves $(RUN)/run.h5 --x time --y triaxial.settlement -o $(RUN) -q
+	$(BUILD)/postproc/postproc porosity $(RUN)/run.h5 --stage confine --radius $(TRI_RADIUS_$(SIZE)) -o $(RUN) -q
 	$(BUILD)/postproc/postproc report $(RUN)/run.h5 -o $(RUN) -q
 
 clean:

@@ -48,7 +48,7 @@ int main(int argc, char** argv) {
     }
     if (n == "porosity") {
       s->add_option("--slice", slice, "slice thickness")->capture_default_str();
-      s->add_option("--voxel", voxel, "spacing of the points tested (default: the smallest aggregate radius / 8)");
+      s->add_option("--voxel", voxel, "spacing of the points tested (default: the smallest aggregate radius / 8, or coarser to keep to 2e8 points)");
       for (auto [flag, var, what] : {std::tuple{"--x-lo", &xlo, "lowest x"}, {"--x-hi", &xhi, "highest x"},
                                      {"--y-lo", &ylo, "lowest y"}, {"--y-hi", &yhi, "highest y"},
                                      {"--z-lo", &zlo, "lowest z"}, {"--z-hi", &zhi, "highest z"}})

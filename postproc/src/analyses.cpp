@@ -286,7 +286,9 @@ void run_porosity(const RunFile& r, const Options& o, std::vector<std::string>& 
   auto side = [](double given, double extent) { return std::abs(given) < 1e299 ? given : extent; };
   PorosityRegion g{side(o.x_lo, lo[0]), side(o.x_hi, hi[0]), side(o.y_lo, lo[1]), side(o.y_hi, hi[1]),
                    side(o.z_lo, lo[2]), side(o.z_hi, hi[2]), o.cyl_radius};
-  const double voxel = o.voxel > 0 ? o.voxel : 0.125 * rmin;
+  // An eighth of the smallest radius, coarser only to keep the lattice to 2e8 points (a paper-size box).
+  const double volume = (g.x1 - g.x0) * (g.y1 - g.y0) * (g.z1 - g.z0);
+  const double voxel = o.voxel > 0 ? o.voxel : std::max(0.125 * rmin, std::cbrt(std::max(0.0, volume) / 2e8));
   const PorosityProfile p = porosity_profile(c, rad, grid, g, o.slice, voxel);
   Table t;
   t.header = {"z_lo [m]", "z_hi [m]", "z [m]", "solid_fraction [-]", "porosity [-]", "grid_solid_fraction [-]"};

@@ -21,7 +21,7 @@ struct Options {
   double z_lo = -1e300, z_hi = 1e300;
   double x_lo = -1e300, x_hi = 1e300, y_lo = -1e300, y_hi = 1e300; // porosity: the region (default: the aggregate's extent)
   double cyl_radius = 0;    // porosity: > 0, a cylinder about the region's centre line, m
-  double voxel = 0;         // porosity: lattice spacing, m; 0: the smallest aggregate radius / 8
+  double voxel = 0;         // porosity: lattice spacing, m; 0: the smallest aggregate radius / 8, coarser only to keep to 2e8 points
   double slice = 0.005;     // shear band slice thickness, m
   double threshold = 0.02;  // curvature threshold, 1/unit
   std::string unit = "mm";
