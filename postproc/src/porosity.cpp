@@ -82,8 +82,7 @@ PorosityProfile porosity_profile(const std::vector<Vec3>& centre, const std::vec
   long solid = 0;
   for (long s = 0; s < slices; ++s) {
     if (count[s] == 0)
-      fail("porosity", "region", fmt::format("radius {:g} m", g.radius),
-           "holds no lattice point in a slice: a larger radius or a finer --voxel");
+      continue; // a last slice thinner than half a voxel holds no point: the profile ends before it
     out.z_lo.push_back(g.z0 + s * slice);
     out.z_hi.push_back(std::min(g.z1, g.z0 + (s + 1) * slice));
     out.solid.push_back(static_cast<double>(agg[s]) / count[s]);
@@ -91,6 +90,9 @@ PorosityProfile porosity_profile(const std::vector<Vec3>& centre, const std::vec
     solid += agg[s];
     out.points += count[s];
   }
+  if (out.points == 0)
+    fail("porosity", "region", fmt::format("radius {:g} m", g.radius),
+         "holds no lattice point: a larger radius or a finer --voxel");
   out.solid_all = static_cast<double>(solid) / out.points;
   return out;
 }

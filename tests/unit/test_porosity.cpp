@@ -65,6 +65,11 @@ TEST_CASE("porosity: a simple cubic packing is pi/6 solid in every whole-period 
   for (double s : p.solid)
     CHECK(s == Approx(kPi / 6).epsilon(0.005));
   CHECK(p.solid_all == Approx(kPi / 6).epsilon(0.005));
+  // A region a hair taller than four slices: the sliver above holds no lattice point and the
+  // profile ends with the fourth (it was refused as an empty region).
+  const auto q = porosity_profile(c, r, std::vector<std::int8_t>(c.size(), 0), {0, 0.04, 0, 0.04, 0, 0.0401}, 0.01, 5e-4);
+  CHECK(q.solid.size() == 4);
+  CHECK(q.solid_all == Approx(kPi / 6).epsilon(0.01));
 }
 
 TEST_CASE("porosity: bad slices, voxels and regions are refused naming the value", "[postproc][porosity]") {
