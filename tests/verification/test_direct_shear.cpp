@@ -161,3 +161,80 @@ TEST_CASE("two-layer specimen: the interface walls go before or after the upper 
   CHECK(upper_mass[1] == upper_mass[0]);
   CHECK(plate_z[0] - plate_z[1] == Approx(0.0077).margin(3e-4));
 }
+
+TEST_CASE("two-layer specimen: a grid grown into the finished specimen", "[protocol]") {
+  // grid_embed = grow: the layers are the aggregate alone's (the lid compacts the lower one to the
+  // interface itself, no protective gap), then the grid goes in at 2 % of its spheres' radii and
+  // grows to them over grow_time under the servo plate; the aggregate makes room. Frames every
+  // 0.2 s (a fifth of the growth at density scaling 100) show every grid sphere at the same
+  // fraction of its own radius, the law's at the frame's time; at the end the radii are the
+  // grid's own and the balls overlap the grid a fraction of what the grid at its own size would
+  // have cut into them when it went in.
+  const auto grid = preset_grid("seed001-biaxial40", "shear_grow_grid.h5", "2", "2");
+  const auto lib = ball_library();
+  const auto out = (cli_dir() / "shear_grow.h5").string();
+  const double T = 0.1 * 10; // grow_time 0.1 s at the real density, x sqrt(density scaling 100)
+  const Run r = solver(shear_scene("shear_grow.toml", grid, lib, "grid_embed = \"grow\"\ngrow_time = \"0.1 s\"\n") +
+                       " -q -o " + out + " --set run.frame_interval=0.2s");
+  INFO(r.err);
+  REQUIRE(r.code == 0);
+  CHECK(column(out, "stage [-]").back() == 7); // grid.grow before normal.load
+  // (with the walls the lid stops 3.5 mm lower, at the grid's half thickness and its clearance)
+  CHECK(report_value(out, "lower.lid_z [m]") == Approx(0.05).margin(1e-3));
+  const double t0 = report_value(out, "walls.removed.end_time [s]");
+  CHECK(report_value(out, "grid.grow.end_time [s]") >= t0 + T);
+  const int first = static_cast<int>(report_value(out, "grid.g.first_id [-]"));
+  const auto own = interlock::read_specimen(grid).spheres.radius;
+
+  const auto f = interlock::H5File::open(out);
+  const auto frames = interlock::run_frame_groups(f);
+  // The deepest overlap of an aggregate ball with a grid sphere, over that sphere's own radius,
+  // with the frame's radii or with the grid's own.
+  auto deepest = [&](const std::string& fr, bool own_radii) {
+    const auto id = f.read_i32(fr + "/spheres/id"), body = f.read_i32(fr + "/spheres/body");
+    const auto rad = f.read_f64(fr + "/spheres/radius"), pos = f.read_f64(fr + "/spheres/position");
+    double worst = 0;
+    for (size_t i = 0; i < id.size(); ++i) {
+      if (id[i] < first || id[i] >= first + static_cast<int>(own.size()))
+        continue;
+      const double ri = own[static_cast<size_t>(id[i] - first)];
+      for (size_t j = 0; j < id.size(); ++j)
+        if (body[j] >= 0) {
+          const double d = std::hypot(pos[3 * i] - pos[3 * j], pos[3 * i + 1] - pos[3 * j + 1], pos[3 * i + 2] - pos[3 * j + 2]);
+          worst = std::max(worst, ((own_radii ? ri : rad[i]) + rad[j] - d) / ri);
+        }
+    }
+    return worst;
+  };
+  int growing = 0;
+  std::string first_grown;
+  for (const auto& fr : frames) {
+    const double t = f.attr_number(fr, "time");
+    if (t <= t0) // walls.removed's frames, before the grid is in
+      continue;
+    if (first_grown.empty())
+      first_grown = fr;
+    const auto id = f.read_i32(fr + "/spheres/id");
+    const auto rad = f.read_f64(fr + "/spheres/radius");
+    const double expect = 0.02 + 0.98 * std::min(1.0, (t - t0) / T);
+    double lo = 1e9, hi = 0;
+    for (size_t i = 0; i < id.size(); ++i)
+      if (id[i] >= first && id[i] < first + static_cast<int>(own.size())) {
+        const double q = rad[i] / own[static_cast<size_t>(id[i] - first)];
+        lo = std::min(lo, q), hi = std::max(hi, q);
+      }
+    INFO("frame at t - t0 = " << t - t0 << " s");
+    REQUIRE(hi > 0);
+    CHECK(lo == Approx(expect).margin(0.01)); // a step's growth, and a frame at the stage's end
+    CHECK(hi == Approx(expect).margin(0.01));
+    if (t > t0 + 0.1 * T && t < t0 + 0.9 * T)
+      ++growing;
+  }
+  CHECK(growing >= 2);
+  // Put in at its own size the grid would have cut deep into the balls; grown, they made room.
+  REQUIRE_FALSE(first_grown.empty());
+  const double cut = deepest(first_grown, true), end = deepest(frames.back(), false);
+  INFO("deepest overlap / own radius: at its own size in the first frame " << cut << ", at the end " << end);
+  CHECK(cut > 1);   // a grid sphere inside a ball
+  CHECK(end < 0.3); // a contact's overlap (the small spheres' soft contacts: 0.12 here)
+}

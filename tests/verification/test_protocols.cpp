@@ -480,7 +480,7 @@ TEST_CASE("pullout: a grid released at the pull may take another pull mass in a 
   CHECK_FALSE(fs::exists(bad));
 }
 
-TEST_CASE("pullout: a grid that does not fit the box, or does not reach out of it, is refused", "[protocol][errors]") {
+TEST_CASE("pullout: a grid that does not fit the box, does not reach out of it, or is to be grown in, is refused", "[protocol][errors]") {
   const auto lib = ball_library();
   const auto out = (cli_dir() / "pull_bad.h5").string();
   const auto longg = preset_grid("seed000-biaxial65", "pull_long.h5", "2", "2", {{"clamp-length", "30"}});
@@ -491,6 +491,12 @@ TEST_CASE("pullout: a grid that does not fit the box, or does not reach out of i
   r = solver(pullout_scene("pull_nostub.toml", stubless, lib) + " -q -o " + out);
   CHECK(r.code != 0);
   CHECK_THAT(r.err, Contains("clamp-length"));
+  // The grid passes the front wall's slot from the start: it cannot be grown into the finished box.
+  const auto fits = preset_grid("seed000-biaxial65", "pull_grow.h5", "1", "2", {{"clamp-length", "30"}});
+  r = solver(pullout_scene("pull_grow.toml", fits, lib, "grid_embed = \"grow\"\n") + " -q -o " + out);
+  CHECK(r.code != 0);
+  CHECK_THAT(r.err, Contains("grid_embed"));
+  CHECK_THAT(r.err, Contains("slot"));
   CHECK_FALSE(fs::exists(out));
 }
 

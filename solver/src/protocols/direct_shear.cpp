@@ -119,10 +119,11 @@ void build_direct_shear(Setup& st, const Scene& sc) {
   walls.push_back(flange("upper.flange_front", xu1, xu1 + over + 0.05, zb, hw, wm));
   const size_t lid = walls.size();
   walls.push_back(prep::plane_wall("lid", {0, 0, tall, 0}, {0, 0, -1, 0}, pm));
+  const double hw_prep = prep::protective_half_gap(k, hp);
   const size_t gfloor = walls.size();
-  walls.push_back(prep::plane_wall("grid_floor", {0, 0, Hl - hp, 0}, {0, 0, 1, 0}, pm));
+  walls.push_back(prep::plane_wall("grid_floor", {0, 0, Hl - hw_prep, 0}, {0, 0, 1, 0}, pm));
   const size_t prot = walls.size();
-  walls.push_back(prep::plane_wall("protective_upper", {0, 0, Hl + hp, 0}, {0, 0, 1, 0}, pm));
+  walls.push_back(prep::plane_wall("protective_upper", {0, 0, Hl + hw_prep, 0}, {0, 0, 1, 0}, pm));
   const size_t top = walls.size();
   walls.push_back(prep::plane_wall("top", {0, 0, tall, 0}, {0, 0, -1, 0}, wm));
   for (size_t w = upper0; w < walls.size(); ++w)
@@ -153,7 +154,10 @@ void build_direct_shear(Setup& st, const Scene& sc) {
   nl.plate = top;
   nl.area = A;
   nl.volume = [=](double z) { return Ll * W * Hl + A * (z - Hl); };
-  st.stages.push_back(prep::normal_load(nl, k));
+  const Stage load = prep::normal_load(nl, k);
+  if (reinforced && k.grid_grow)
+    st.stages.push_back(prep::grid_grow(lay, k, load.enter));
+  st.stages.push_back(load);
 
   const double v = p.get_real("shear_rate"), ramp = p.get_real("ramp");
   const double t_ramp = ramp > 0 ? 2 * ramp / v : 0, t_avg = p.get_real("peak_window") / v;

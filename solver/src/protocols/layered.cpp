@@ -144,7 +144,10 @@ void add_layered_stages(Setup& st, const Layered& l, const SpecimenKeys& k,
   const int am = st.material_id(k.agg_material, where);
   const double mu = st.engine.table.get(am, am).mu, mu_r = st.engine.table.get(am, am).mu_r;
   const double rho_d = k.dry_density > 0 ? k.dry_density : 0.6 * k.solid_density;
-  const double z_low = l.level - l.gap, z_up = l.level + l.gap;
+  // A grid grown into the finished specimen leaves the layers as the aggregate alone's.
+  const bool grow = k.grid_grow && l.grid >= 0;
+  const double gap = grow ? 0 : l.gap;
+  const double z_low = l.level - gap, z_up = l.level + gap;
   constexpr double pi = 3.14159265358979323846;
   auto area = [=](const V4& lo, const V4& hi) { return l.radius > 0 ? pi * l.radius * l.radius : plan_area(lo, hi); };
   // The compaction plate's longest way down: from the top of the pour (a layer of height h
@@ -194,7 +197,7 @@ void add_layered_stages(Setup& st, const Layered& l, const SpecimenKeys& k,
       s.engine.walls[w].active = false;
     for (size_t w : l.on_insert_on)
       s.engine.walls[w].active = true;
-    if (l.grid >= 0)
+    if (l.grid >= 0 && !grow)
       s.insert_grid(static_cast<size_t>(l.grid), l.grid_offset);
     fill_part(s, "upper", lo2, hi2, seed + 7919, l.top_plate);
   };
@@ -203,7 +206,7 @@ void add_layered_stages(Setup& st, const Layered& l, const SpecimenKeys& k,
   // apertures and the lower layer's surface, and compacts the whole specimen to dry_density: the
   // slab between the layers (2 gap high, over the lower plan) is filled from above, so the upper
   // layer's mass counts from z = level - gap * (lower plan / upper plan) (z_low with equal plans).
-  const double floor_up = k.walls_off_before_compaction ? l.level - l.gap * area(lo1, hi1) / area(lo2, hi2) : z_up;
+  const double floor_up = k.walls_off_before_compaction ? l.level - gap * area(lo1, hi1) / area(lo2, hi2) : z_up;
   Stage s4 = compact("upper.compact", l.top_plate, floor_up, area(lo2, hi2), "upper", k, travel(hi2.z - lo2.z));
   if (k.walls_off_before_compaction) {
     s4.enter = [=, enter = s4.enter](Setup& s) {
@@ -224,6 +227,47 @@ void add_layered_stages(Setup& st, const Layered& l, const SpecimenKeys& k,
     s.retime("walls.removed");
   };
   st.stages.push_back(s5);
+}
+
+Stage grid_grow(const Layered& l, const SpecimenKeys& k, std::function<void(Setup&)> load) {
+  constexpr double f0 = 0.02; // the radii's start, a fraction of their own
+  const size_t g = static_cast<size_t>(l.grid);
+  const double T = k.grow_time;
+  auto set_radii = [g](Setup& st, double f) {
+    const GridRecord& gr = st.grids[g];
+    for (size_t c = 0; c < gr.spec.spheres.size(); ++c)
+      st.engine.p.pos[st.engine.p.index_of[gr.first_id + static_cast<int>(c)]].w = f * gr.spec.spheres.radius[c];
+  };
+  Stage s;
+  s.name = "grid.grow";
+  s.min_duration = T;
+  s.max_duration = T + k.settle_time;
+  s.enter = [=](Setup& st) {
+    st.insert_grid(g, l.grid_offset);
+    st.retime("grid.grow"); // at the grid's own radii
+    set_radii(st, f0);
+    st.engine.rebuild();
+    load(st); // the specimen's loads on while the aggregate makes room
+  };
+  s.control = [=](Setup& st, double t) {
+    if (t > T + st.engine.dt)
+      return;
+    set_radii(st, f0 + (1 - f0) * std::min(1.0, t / T));
+    // The neighbour and wall lists hold pairs within the skin: made again whenever the radii grew
+    // by a quarter of it (by the stage's time, so a resumed run makes them at the same steps).
+    double rmax = 0;
+    for (double r : st.grids[g].spec.spheres.radius)
+      rmax = std::max(rmax, r);
+    const double tau = T * 0.25 * st.engine.nl.skin / ((1 - f0) * rmax);
+    if (std::floor(t / tau) != std::floor((t - st.engine.dt) / tau))
+      st.engine.rebuild();
+  };
+  s.done = [=](const Setup& st) { return st.engine.unbalanced_force_ratio() < k.ubf; };
+  s.leave = [](Setup& st) {
+    report_set(st.report, "grid.grow.unbalanced_force_ratio [-]", st.engine.unbalanced_force_ratio());
+    report_set(st.report, "grid.grow.end_time [s]", st.engine.time);
+  };
+  return s;
 }
 
 } // namespace interlock::solver::prep

@@ -59,6 +59,14 @@ void declare_specimen(ParamSet& p) {
            "in a two-layer specimen, when the walls around the interface go: after the upper layer's "
            "compaction (seed 002: both layers end flat at the walls) or before it (the compaction "
            "presses the upper particles into the grid's apertures and the lower layer's surface)");
+  p.choice("grid_embed", "walls", {"walls", "grow"},
+           "how a grid goes into a two-layer specimen: walls (seed 002: laid on the lower layer between two "
+           "protective walls, the upper layer poured on it) or grow (the specimen prepared as the aggregate "
+           "alone, then the grid's spheres grown from 2 % of their radii to their own inside it under the "
+           "test's loads, the servo plate's normal stress or the confinement, the aggregate making room; direct "
+           "shear and triaxial, not the pullout box, whose front slot the grid passes from the start)");
+  p.real("grow_time", "0", Dim::Time, "s", 0, kInf, false,
+         "grid_embed = grow: the growth's duration at the real density (0: settle_time)");
 }
 
 SpecimenKeys read_specimen_keys(const Setup& st, const Scene& sc) {
@@ -85,6 +93,8 @@ SpecimenKeys read_specimen_keys(const Setup& st, const Scene& sc) {
   k.ubf = p.get_real("ubf");
   k.prep_mu_factor = p.get_real("prep_mu_factor");
   k.walls_off_before_compaction = p.get_text("protective_walls_off") == "before_compaction";
+  k.grid_grow = p.get_text("grid_embed") == "grow";
+  k.grow_time = (p.get_real("grow_time") > 0 ? p.get_real("grow_time") : p.get_real("settle_time")) * sf;
   k.seed = p.get_int("seed");
   return k;
 }

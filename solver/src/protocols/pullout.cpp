@@ -63,6 +63,8 @@ void build_pullout(Setup& st, const Scene& sc) {
   const ParamSet& p = sc.protocol_params;
   const std::string where = sc.path + " [protocol]";
   const prep::SpecimenKeys k = prep::read_specimen_keys(st, sc);
+  if (k.grid_grow)
+    fail(where, "grid_embed", "grow", "not in a pullout box: the grid passes the front wall's slot from the start");
   const double L = p.get_real("length"), W = p.get_real("width"), H = p.get_real("height");
   const double zg = p.get_real("grid_level") * H, slot = p.get_real("slot");
   const size_t g = grid_index(st, p.get_text("grid"), where);

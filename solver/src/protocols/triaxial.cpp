@@ -194,9 +194,10 @@ void build_triaxial(Setup& st, const Scene& sc) {
   const size_t lid = walls.size();
   walls.push_back(prep::plane_wall("lid", {0, 0, tall, 0}, {0, 0, -1, 0}, pm));
   const size_t gfloor = walls.size();
-  walls.push_back(prep::plane_wall("grid_floor", {0, 0, zg - hp, 0}, {0, 0, 1, 0}, pm));
+  const double hw_prep = prep::protective_half_gap(k, hp);
+  walls.push_back(prep::plane_wall("grid_floor", {0, 0, zg - hw_prep, 0}, {0, 0, 1, 0}, pm));
   const size_t prot = walls.size();
-  walls.push_back(prep::plane_wall("protective_upper", {0, 0, zg + hp, 0}, {0, 0, 1, 0}, pm));
+  walls.push_back(prep::plane_wall("protective_upper", {0, 0, zg + hw_prep, 0}, {0, 0, 1, 0}, pm));
   const size_t top = walls.size();
   walls.push_back(prep::plane_wall("platen", {0, 0, tall, 0}, {0, 0, -1, 0}, wm));
   walls[gfloor].active = walls[prot].active = walls[top].active = false;
@@ -271,6 +272,8 @@ void build_triaxial(Setup& st, const Scene& sc) {
     if (grid_material >= 0) // a scaled grid's inertia against the aggregate's (docs/validation.md)
       report_set(s.report, "specimen.grid_inertia_ratio [-]", s.inertia_ratio(grid_material));
   };
+  if (g >= 0 && k.grid_grow)
+    st.stages.push_back(prep::grid_grow(lay, k, conf.enter));
   st.stages.push_back(conf);
 
   const bool monotonic = p.get_text("loading") == "monotonic";

@@ -60,6 +60,16 @@ Stage normal_load(const NormalLoad& n, const SpecimenKeys& k);
 void declare_normal_load(ParamSet& p, const char* stress_default, const char* stress_doc);
 NormalLoad read_normal_load(const ParamSet& p);
 
+// SpecimenKeys::grid_grow: the stage "grid.grow" (after walls.removed, before the loading stage):
+// the grid goes into the finished specimen with its spheres at 2 % of their radii, grown to their
+// own over grow_time under the specimen's loads (`load`: the loading stage's enter, a servo plate
+// or a confinement), then the specimen settles.
+Stage grid_grow(const Layered& l, const SpecimenKeys& k, std::function<void(Setup&)> load);
+// Where the protective walls stand about the interface, half the grid's thickness and the
+// clearance `hp` (Layered::gap) from it; with the grid grown in, at the interface itself (the
+// layers then as the aggregate alone's).
+inline double protective_half_gap(const SpecimenKeys& k, double hp) { return k.grid_grow ? 0 : hp; }
+
 // Box parts: an infinite plane acting on its front side, and a rectangle (both sides) centred at
 // `centre` with in-plane axes u and normal x u.
 Wall plane_wall(const std::string& name, const V4& point, const V4& normal, int material);

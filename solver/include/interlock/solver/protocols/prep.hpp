@@ -31,6 +31,8 @@ struct SpecimenKeys {
   double deposit_time = 1, settle_time = 0.5, compact_speed = 0.2, compact_cap = 1e5, ubf = 0.02;
   double prep_mu_factor = 1;
   bool walls_off_before_compaction = false; // two layers: the interface walls go before the upper compaction
+  bool grid_grow = false; // two layers: the grid grown into the finished specimen (no gap, no walls about it)
+  double grow_time = 0;   // its duration (0: settle_time)
   long seed = 1;
 };
 SpecimenKeys read_specimen_keys(const Setup& st, const Scene& sc);
