@@ -5,6 +5,7 @@
 #include "run_helpers.hpp"
 
 #include <catch2/catch.hpp>
+#include <algorithm>
 #include <cmath>
 
 namespace fs = std::filesystem;
@@ -331,4 +332,36 @@ TEST_CASE("triaxial: load_mass_scaling gives the grid another mass from the firs
   CHECK_THAT(interlock::H5File::open(same).attr_text("/report", "names"), !Contains("cycle.1.inertia_ratio [-]"));
   CHECK(report_value(mid, "cycle.1.inertia_ratio [-]") == Approx(r0 / 10).epsilon(1e-9));
   CHECK(report_value(light, "cycle.1.inertia_ratio [-]") == Approx(r0 / 100).epsilon(1e-9));
+}
+
+TEST_CASE("triaxial: a grid grown into the finished specimen under the confinement", "[protocol]") {
+  // grid_embed = grow: the layers are the unreinforced specimen's (the lid at the grid's level,
+  // no gap), then the disc grows from 2 % of its spheres' radii to their own while the membrane
+  // and the platen servo to the confinement (the stage before confine); the run saved after it.
+  const auto grid = preset_grid("seed004-rect46x64", "tri_grid.h5", "3", "2");
+  const auto out = (cli_dir() / "tri_grow.h5").string();
+  const Run r = solver(triaxial_scene("tri_grow.toml", grid, ball_library(), "grid_embed = \"grow\"\n") + " -q -o " + out +
+                       " --set run.save_state=" + state_of("tri_grow") + " --set run.save_state_after=confine");
+  INFO(r.err);
+  REQUIRE(r.code == 0);
+  CHECK(column(out, "stage [-]").back() == 6); // five preparation stages, grid.grow, confine
+  CHECK(report_value(out, "lower.lid_z [m]") == Approx(0.05).margin(1e-3));
+  CHECK(report_value(out, "grid.grow.end_time [s]") > report_value(out, "walls.removed.end_time [s]"));
+  CHECK(report_value(out, "specimen.radial_stress [Pa]") == Approx(34.5e3).epsilon(0.1));
+  CHECK(report_value(out, "specimen.platen_stress [Pa]") == Approx(34.5e3).epsilon(0.1));
+  // Every grid sphere at one of the grid's own radii (not at a fraction of it).
+  const auto own = interlock::read_specimen(grid).spheres.radius;
+  const int first = static_cast<int>(report_value(out, "grid.g.first_id [-]"));
+  const auto f5 = interlock::H5File::open(out);
+  const std::string fr = last_frame(f5);
+  const auto id = f5.read_i32(fr + "/spheres/id");
+  const auto rad = f5.read_f64(fr + "/spheres/radius");
+  int grid_spheres = 0, at_own = 0;
+  for (size_t i = 0; i < id.size(); ++i)
+    if (id[i] >= first && id[i] < first + static_cast<int>(own.size())) {
+      ++grid_spheres;
+      at_own += std::any_of(own.begin(), own.end(), [&](double r0) { return std::abs(rad[i] - r0) < 1e-12; });
+    }
+  CHECK(grid_spheres > 0);
+  CHECK(at_own == grid_spheres);
 }
