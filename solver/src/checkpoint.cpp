@@ -15,7 +15,7 @@ namespace {
 constexpr std::uint64_t kMagic = 0x4b43504b4c544e49ull; // "INTLKPCK"
 // 2: contact table, wall activity, stages, report; 3: identity text; 4: wall mass and load (a 3
 // reads with no dead-weight walls, so states prepared before them still continue).
-constexpr std::uint32_t kVersion = 4;
+constexpr std::uint32_t kVersion = 5;
 constexpr std::uint32_t kOldestVersion = 3;
 
 struct Out {
@@ -109,6 +109,8 @@ template <class IO, class W> void wall(IO& io, W& w) {
 template <class IO, class R> void progress(IO& io, R& r) {
   io.pod(r.step), io.pod(r.frames), io.pod(r.next_frame), io.pod(r.next_series), io.pod(r.next_checkpoint);
   io.pod(r.stage), io.pod(r.stage_entered), io.pod(r.stage_t0);
+  if (io.version >= 5) // (older: counted again from the resume, so the stage could end at another step)
+    io.pod(r.in_stage);
   std::uint64_t n = r.series_names.size();
   io.pod(n);
   r.series_names.resize(n);

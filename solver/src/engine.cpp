@@ -38,6 +38,11 @@ void Engine::rebuild() {
   clump_members_ = clump_members(p, clumps, clump_memory_order(p, clumps));
 }
 
+void Engine::radii_changed() {
+  if (blocks_valid_)
+    blocks_.constants(p, table, dt);
+}
+
 const std::vector<contact::Bond>& Engine::bonds() const {
   if (records_stale_) {
     blocks_.store(bonds_);

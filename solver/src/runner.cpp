@@ -317,6 +317,7 @@ int run_scene(const Scene& sc, const RunOptions& o) {
         s.enter(st);
       rp.stage_t0 = e.time;
       rp.stage_entered = true;
+      rp.in_stage = 0;
       if (s.frame_interval > 0)
         rp.next_frame = e.time; // its frames counted from its start
       if (rp.step == 0 && rp.frames == 0)
@@ -325,12 +326,11 @@ int run_scene(const Scene& sc, const RunOptions& o) {
         std::cerr << fmt::format("solver: stage {}/{} '{}' ({} spheres, dt {:.3g} s, up to {:.4g} s)\n",
                                  rp.stage + 1, nstages, s.name, e.p.size(), e.dt, s.max_duration);
     }
-    long in_stage = 0;
     for (;;) {
       const double t = e.time - rp.stage_t0;
       if (t >= s.max_duration - eps * e.dt && !(s.extend && t < s.extend_to - eps * e.dt && s.extend(st)))
         break;
-      if (s.done && t >= s.min_duration && ++in_stage % 50 == 0 && s.done(st))
+      if (s.done && t >= s.min_duration && ++rp.in_stage % 50 == 0 && s.done(st))
         break;
       if (s.control)
         s.control(st, t);

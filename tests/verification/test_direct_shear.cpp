@@ -174,8 +174,9 @@ TEST_CASE("two-layer specimen: a grid grown into the finished specimen", "[proto
   const auto lib = ball_library();
   const auto out = (cli_dir() / "shear_grow.h5").string();
   const double T = 0.1 * 10; // grow_time 0.1 s at the real density, x sqrt(density scaling 100)
-  const Run r = solver(shear_scene("shear_grow.toml", grid, lib, "grid_embed = \"grow\"\ngrow_time = \"0.1 s\"\n") +
-                       " -q -o " + out + " --set run.frame_interval=0.2s");
+  const std::string scene = shear_scene("shear_grow.toml", grid, lib, "grid_embed = \"grow\"\ngrow_time = \"0.1 s\"\n");
+  const std::string opts = " -q --set run.frame_interval=0.2s --set run.checkpoint_interval=0.1s";
+  const Run r = solver(scene + opts + " -o " + out);
   INFO(r.err);
   REQUIRE(r.code == 0);
   CHECK(column(out, "stage [-]").back() == 7); // grid.grow before normal.load
@@ -237,4 +238,55 @@ TEST_CASE("two-layer specimen: a grid grown into the finished specimen", "[proto
   INFO("deepest overlap / own radius: at its own size in the first frame " << cut << ", at the end " << end);
   CHECK(cut > 1);   // a grid sphere inside a ball
   CHECK(end < 0.3); // a contact's overlap (the small spheres' soft contacts: 0.12 here)
+
+  // Killed halfway through the growth and resumed, the run ends in the same state bit for bit
+  // (the radii and the lists' rebuilds follow the stage's time, not the process).
+  long mid = -1;
+  for (const auto& fr : frames)
+    if (mid < 0 && f.attr_number(fr, "time") > t0 + 0.5 * T)
+      mid = static_cast<long>(f.attr_number(fr, "step"));
+  REQUIRE(mid > 0);
+  const auto killed = (cli_dir() / "shear_grow_cut.h5").string();
+  CHECK(solver(scene + opts + " -o " + killed + " --stop-after " + std::to_string(mid + 37)).code == 3);
+  REQUIRE(fs::exists(killed + ".checkpoint"));
+  const Run resumed = solver(scene + opts + " -o " + killed + " --resume");
+  INFO(resumed.err);
+  REQUIRE(resumed.code == 0);
+  CHECK(last_positions(killed) == last_positions(out));
+  CHECK(column(killed, "shear.stress [Pa]") == column(out, "shear.stress [Pa]"));
+}
+
+TEST_CASE("a run killed in a stage that ends by its criterion resumes bit-identical", "[verification][protocol]") {
+  // normal.load ends when the plate is on its target in equilibrium, asked every 50th step past
+  // its shortest duration; a resumed run counts those steps on from the checkpoint (until
+  // 2026-12-24 it counted them again from the resume, so the stage ended some steps apart).
+  const auto lib = ball_library();
+  const std::string scene = shear_scene("shear_kill.toml", preset_grid("seed001-biaxial40", "shear_kill_grid.h5", "2", "2"),
+                                        lib, "grid = \"none\"\n");
+  // (ubf 0.99: the stage ends by its criterion, ~1.9 s into its 3.2 s)
+  const std::string opts = " -q --set run.frame_interval=0.02s --set run.checkpoint_interval=0.01s --set protocol.ubf=0.99";
+  const auto full = (cli_dir() / "shear_kill_full.h5").string(), cut = (cli_dir() / "shear_kill_cut.h5").string();
+  REQUIRE(solver(scene + opts + " -o " + full).code == 0);
+  // A frame in normal.load (stage 5) past its 0.02 s and before its end: the step to stop after.
+  const auto stage = column(full, "stage [-]"), time = column(full, "time [s]");
+  double t_in = -1, t_out = -1;
+  for (size_t k = 0; k < stage.size(); ++k)
+    if (stage[k] == 5)
+      t_in = t_in < 0 ? time[k] : t_in, t_out = time[k];
+  REQUIRE(t_out > t_in + 0.1);
+  REQUIRE(t_out < t_in + 3.0); // ended by its criterion, not by its longest duration
+  const auto f = interlock::H5File::open(full);
+  long step = -1;
+  for (const auto& fr : interlock::run_frame_groups(f)) {
+    const double t = f.attr_number(fr, "time");
+    if (step < 0 && t > t_in + 0.05 && t < t_out - 0.03)
+      step = static_cast<long>(f.attr_number(fr, "step"));
+  }
+  REQUIRE(step > 0);
+  CHECK(solver(scene + opts + " -o " + cut + " --stop-after " + std::to_string(step + 13)).code == 3);
+  const Run r = solver(scene + opts + " -o " + cut + " --resume");
+  INFO(r.err);
+  REQUIRE(r.code == 0);
+  CHECK(last_positions(cut) == last_positions(full));
+  CHECK(column(cut, "time [s]") == column(full, "time [s]"));
 }

@@ -237,6 +237,7 @@ Stage grid_grow(const Layered& l, const SpecimenKeys& k, std::function<void(Setu
     const GridRecord& gr = st.grids[g];
     for (size_t c = 0; c < gr.spec.spheres.size(); ++c)
       st.engine.p.pos[st.engine.p.index_of[gr.first_id + static_cast<int>(c)]].w = f * gr.spec.spheres.radius[c];
+    st.engine.radii_changed();
   };
   Stage s;
   s.name = "grid.grow";
@@ -253,12 +254,13 @@ Stage grid_grow(const Layered& l, const SpecimenKeys& k, std::function<void(Setu
     if (t > T + st.engine.dt)
       return;
     set_radii(st, f0 + (1 - f0) * std::min(1.0, t / T));
-    // The neighbour and wall lists hold pairs within the skin: made again whenever the radii grew
-    // by a quarter of it (by the stage's time, so a resumed run makes them at the same steps).
+    // The neighbour and wall lists hold pairs within the skin of each other: made again whenever
+    // the radii grew by a sixteenth of it (by the stage's time, so a resumed run makes them at the
+    // same steps), so a pair closes in by at most that much more than the lists allow for.
     double rmax = 0;
     for (double r : st.grids[g].spec.spheres.radius)
       rmax = std::max(rmax, r);
-    const double tau = T * 0.25 * st.engine.nl.skin / ((1 - f0) * rmax);
+    const double tau = T * st.engine.nl.skin / (16 * (1 - f0) * rmax);
     if (std::floor(t / tau) != std::floor((t - st.engine.dt) / tau))
       st.engine.rebuild();
   };

@@ -20,6 +20,7 @@ struct RunProgress {
   int stage = 0;             // current stage
   bool stage_entered = false; // its entry actions are done
   double stage_t0 = 0;       // simulated time at its start
+  long in_stage = 0;         // steps past its min_duration: its `done` is asked every 50th
   std::vector<std::pair<std::string, double>> report;
   std::vector<double> frame_times; // figures the stages measured (run.h5 /report)
 };

@@ -36,6 +36,10 @@ struct Engine {
 
   void step();
   void rebuild();
+  // After a protocol changed spheres' radii (pos.w) between steps: the contact beside each bond
+  // takes its stiffness from the radii, so the bond blocks' copies are made again from them (the
+  // neighbour lists are the caller's to rebuild once the radii grew by a part of the skin).
+  void radii_changed();
   // Critical time step estimate (PHYSICS.md): min over spheres of sqrt(m/k_tran) and
   // sqrt(I/k_rot), with the bonds' stiffnesses and, for contacts, max(current contacts, 1)
   // contacts of a sphere's own size; a clump member's rotation is its clump's, about each
