@@ -30,6 +30,14 @@ inline std::string granular_head(const std::string& agg_grid_emod) {
 
 inline Run solver(const std::string& args) { return run_tool(SOLVER_EXE, args); }
 
+// `args` (a scene and options) run to `out` killed as by a signal after `steps` steps, then
+// resumed from its checkpoint: the resumed run's result, its stderr in the INFO.
+inline Run killed_and_resumed(const std::string& args, const std::string& out, long steps) {
+  CHECK(solver(args + " -o " + out + " --stop-after " + std::to_string(steps)).code == 3);
+  REQUIRE(std::filesystem::exists(out + ".checkpoint"));
+  return solver(args + " -o " + out + " --resume");
+}
+
 // gridgen's `preset` with apertures MD x CMD and further parameters, written to `name`.
 inline std::string preset_grid(const std::string& preset, const std::string& name, const std::string& apertures_md, const std::string& apertures_cmd,
                          const std::vector<std::pair<std::string, std::string>>& extra = {}) {

@@ -247,9 +247,7 @@ TEST_CASE("two-layer specimen: a grid grown into the finished specimen", "[proto
       mid = static_cast<long>(f.attr_number(fr, "step"));
   REQUIRE(mid > 0);
   const auto killed = (cli_dir() / "shear_grow_cut.h5").string();
-  CHECK(solver(scene + opts + " -o " + killed + " --stop-after " + std::to_string(mid + 37)).code == 3);
-  REQUIRE(fs::exists(killed + ".checkpoint"));
-  const Run resumed = solver(scene + opts + " -o " + killed + " --resume");
+  const Run resumed = killed_and_resumed(scene + opts, killed, mid + 37);
   INFO(resumed.err);
   REQUIRE(resumed.code == 0);
   CHECK(last_positions(killed) == last_positions(out));
@@ -283,8 +281,7 @@ TEST_CASE("a run killed in a stage that ends by its criterion resumes bit-identi
       step = static_cast<long>(f.attr_number(fr, "step"));
   }
   REQUIRE(step > 0);
-  CHECK(solver(scene + opts + " -o " + cut + " --stop-after " + std::to_string(step + 13)).code == 3);
-  const Run r = solver(scene + opts + " -o " + cut + " --resume");
+  const Run r = killed_and_resumed(scene + opts, cut, step + 13);
   INFO(r.err);
   REQUIRE(r.code == 0);
   CHECK(last_positions(cut) == last_positions(full));

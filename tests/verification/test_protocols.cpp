@@ -83,9 +83,7 @@ TEST_CASE("a protocol run killed mid-stage resumes bit-identical", "[verificatio
   const std::string opts = " -q --set protocol.max_strain=0.02 --set run.checkpoint_interval=2ms";
   const auto full = (cli_dir() / "rib_full.h5").string(), cut = (cli_dir() / "rib_cut.h5").string();
   REQUIRE(solver(sc + opts + " -o " + full).code == 0);
-  CHECK(solver(sc + opts + " -o " + cut + " --stop-after 6000").code == 3);
-  REQUIRE(fs::exists(cut + ".checkpoint"));
-  const Run r = solver(sc + opts + " -o " + cut + " --resume");
+  const Run r = killed_and_resumed(sc + opts, cut, 6000);
   INFO(r.err);
   REQUIRE(r.code == 0);
   CHECK(last_positions(cut) == last_positions(full));
