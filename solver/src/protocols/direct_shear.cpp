@@ -136,7 +136,7 @@ void build_direct_shear(Setup& st, const Scene& sc) {
   lay.upper_lo = {xu0, -hw, 0, 0};
   lay.upper_hi = {xu1, hw, 0, 0};
   lay.level = Hl;
-  lay.gap = hp;
+  lay.gap = hw_prep;
   lay.top = Hl + Hu;
   lay.lid = lid;
   lay.top_plate = top;

@@ -146,8 +146,7 @@ void add_layered_stages(Setup& st, const Layered& l, const SpecimenKeys& k,
   const double rho_d = k.dry_density > 0 ? k.dry_density : 0.6 * k.solid_density;
   // A grid grown into the finished specimen leaves the layers as the aggregate alone's.
   const bool grow = k.grid_grow && l.grid >= 0;
-  const double gap = grow ? 0 : l.gap;
-  const double z_low = l.level - gap, z_up = l.level + gap;
+  const double z_low = l.level - l.gap, z_up = l.level + l.gap;
   constexpr double pi = 3.14159265358979323846;
   auto area = [=](const V4& lo, const V4& hi) { return l.radius > 0 ? pi * l.radius * l.radius : plan_area(lo, hi); };
   // The compaction plate's longest way down: from the top of the pour (a layer of height h
@@ -206,7 +205,7 @@ void add_layered_stages(Setup& st, const Layered& l, const SpecimenKeys& k,
   // apertures and the lower layer's surface, and compacts the whole specimen to dry_density: the
   // slab between the layers (2 gap high, over the lower plan) is filled from above, so the upper
   // layer's mass counts from z = level - gap * (lower plan / upper plan) (z_low with equal plans).
-  const double floor_up = k.walls_off_before_compaction ? l.level - gap * area(lo1, hi1) / area(lo2, hi2) : z_up;
+  const double floor_up = k.walls_off_before_compaction ? l.level - l.gap * area(lo1, hi1) / area(lo2, hi2) : z_up;
   Stage s4 = compact("upper.compact", l.top_plate, floor_up, area(lo2, hi2), "upper", k, travel(hi2.z - lo2.z));
   if (k.walls_off_before_compaction) {
     s4.enter = [=, enter = s4.enter](Setup& s) {

@@ -207,7 +207,7 @@ void build_triaxial(Setup& st, const Scene& sc) {
   lay.lower_hi = lay.upper_hi = {R, R, 0, 0};
   lay.radius = R;
   lay.level = zg;
-  lay.gap = hp;
+  lay.gap = hw_prep;
   lay.top = H;
   lay.lid = lid;
   lay.top_plate = top;

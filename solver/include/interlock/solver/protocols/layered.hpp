@@ -15,7 +15,7 @@ struct Layered {
   // Plan regions of the two layers (x, y of lo and hi; z is set here).
   V4 lower_lo, lower_hi, upper_lo, upper_hi;
   double level = 0;   // the interface (grid mid-plane), m
-  double gap = 0;     // half the grid's thickness plus the clearance (0: no grid), m
+  double gap = 0;     // the protective walls' half gap about the level (prep::protective_half_gap; 0: no grid), m
   double top = 0;     // nominal top of the upper layer, m
   double radius = 0;  // > 0: both layers are the vertical cylinder of this radius about their regions' axis
   size_t lid = 0, top_plate = 0;         // walls with normal -z; the lid holds the lower layer
