@@ -11,3 +11,15 @@ bin_curve() {
 mean_curves() {
   awk -v m=$# '{ t[$1] += $2; n[$1]++ } END { for (x in t) if (n[x] == m) print x, t[x] / n[x], n[x] }' "$@" | sort -g
 }
+
+# smoothed_peak FILE F: a binned curve averaged over a 1 mm centred window (0.25 mm bins):
+# "largest x_at_largest x_first" with x_first the first x at which the average reaches F times
+# its largest (how far the curve has to go to mobilise that share of its peak: read where a curve
+# levels off into a noisy plateau, whose largest value may fall anywhere on it).
+smoothed_peak() {
+  awk -v f="$2" '{ x[NR] = $1; y[NR] = $2 } END { best = -1e300
+         for (i = 3; i <= NR - 2; i++) { m[i] = (y[i-2]/2 + y[i-1] + y[i] + y[i+1] + y[i+2]/2) / 4
+           if (m[i] > best) { best = m[i]; at = x[i] } }
+         for (i = 3; i <= NR - 2; i++) if (m[i] >= f * best) { first = x[i]; break }
+         printf "%.6g %.6g %.6g\n", best, at, first }' "$1"
+}

@@ -3,9 +3,10 @@
 # (`make direct-shear-seeds`; the runs are OUT/seedS/direct-shear/{soil,grid}-STRESSkPa/).
 # seeds.csv: per packing each run's peak shear stress and its displacement (the run's report:
 # the force averaged over peak_window, lag corrected), a = tau_peak(grid) / tau_peak(soil) and
-# the reinforced peak's delay; then the same read from the mean curves over the packings (each
-# packing's stress binned to 0.25 mm, averaged, then over 1 mm); seeds.png: both mean curves
-# (thick) and the packings' own (thin).
+# the reinforced peak's delay, and each curve's mobilisation displacement s90 (the first at which
+# its stress binned to 0.25 mm and averaged over 1 mm reaches 90 % of its largest such average)
+# and its delay; then the same read from the mean curves over the packings (each packing's binned
+# stress averaged); seeds.png: both mean curves (thick) and the packings' own (thin).
 set -e
 . "$(dirname "$0")/../curves.sh"
 out=$1; seeds=$2; sigma=$3
@@ -18,23 +19,24 @@ for s in $seeds; do
   done
 done
 fig() { awk -F, -v k="$2" '$1 == k { print $2 }' "$1/report.csv"; }
-# The mean curve's peak over a 1 mm centred window of 0.25 mm bins: "stress[kPa] s[mm]".
-peak() {
-  awk '{ x[NR] = $1; y[NR] = $2 } END { best = -1e300
-         for (i = 3; i <= NR - 2; i++) { m = (y[i-2]/2 + y[i-1] + y[i] + y[i+1] + y[i+2]/2) / 4
-           if (m > best) { best = m; at = x[i] } }
-         printf "%.6g %.6g\n", best, at }' "$1"
-}
+# The share of its peak a curve has mobilised where its mobilisation displacement is read.
+mob=0.9
+for s in $seeds; do
+  for k in soil grid; do bin_curve "$(run "$s" $k)/stress.csv" > "$(run "$s" $k)/binned.dat"; done
+done
+# first x at which a binned curve's 1 mm average reaches mob of its largest
+mobilised() { smoothed_peak "$1" $mob | awk '{ print $3 }'; }
 {
-  echo "packing,tau_soil [Pa],s_soil [mm],tau_grid [Pa],s_grid [mm],a [-],peak_delay [mm]"
+  echo "packing,tau_soil [Pa],s_soil [mm],tau_grid [Pa],s_grid [mm],a [-],peak_delay [mm],s90_soil [mm],s90_grid [mm],s90_delay [mm]"
   for s in $seeds; do
     ts=$(fig "$(run "$s" soil)" "shear.peak_stress [Pa]"); xs=$(fig "$(run "$s" soil)" "shear.displacement_at_peak [m]")
     tg=$(fig "$(run "$s" grid)" "shear.peak_stress [Pa]"); xg=$(fig "$(run "$s" grid)" "shear.displacement_at_peak [m]")
-    echo "$s $ts $xs $tg $xg" | awk '{ printf "%s,%.0f,%.2f,%.0f,%.2f,%.4f,%.2f\n", $1, $2, $3 * 1e3, $4, $5 * 1e3, $4 / $2, ($5 - $3) * 1e3 }'
+    ms=$(mobilised "$(run "$s" soil)/binned.dat"); mg=$(mobilised "$(run "$s" grid)/binned.dat")
+    echo "$s $ts $xs $tg $xg $ms $mg" | awk '{ printf "%s,%.0f,%.2f,%.0f,%.2f,%.4f,%.2f,%.2f,%.2f,%.2f\n", $1, $2, $3 * 1e3, $4, $5 * 1e3, $4 / $2, ($5 - $3) * 1e3, $6, $7, $7 - $6 }'
   done
 } > "$out/seeds.csv.tmp"
-awk -F, 'NR > 1 { for (k = 2; k <= 7; k++) t[k] += $k; n++ }
-         END { printf "mean of %d,%.0f,%.2f,%.0f,%.2f,%.4f,%.2f\n", n, t[2] / n, t[3] / n, t[4] / n, t[5] / n, t[6] / n, t[7] / n }' \
+awk -F, 'NR > 1 { for (k = 2; k <= 10; k++) t[k] += $k; n++ }
+         END { printf "mean of %d,%.0f,%.2f,%.0f,%.2f,%.4f,%.2f,%.2f,%.2f,%.2f\n", n, t[2] / n, t[3] / n, t[4] / n, t[5] / n, t[6] / n, t[7] / n, t[8] / n, t[9] / n, t[10] / n }' \
   "$out/seeds.csv.tmp" >> "$out/seeds.csv.tmp"
 plot=""
 colour=1
@@ -42,7 +44,6 @@ for k in soil grid; do
   files=""
   for s in $seeds; do
     d=$(run "$s" $k)
-    bin_curve "$d/stress.csv" > "$d/binned.dat"
     files="$files $d/binned.dat"
     plot="$plot${plot:+, }'$d/binned.dat' using 1:2 with lines lw 1 lc $colour notitle"
   done
@@ -51,8 +52,8 @@ for k in soil grid; do
   plot="$plot, '$out/$k.mean.dat' using 1:2 with lines lw 4 lc $colour title '$k (mean of packings $seeds)'"
   colour=$((colour + 1))
 done
-set -- $(peak "$out/soil.mean.dat") $(peak "$out/grid.mean.dat")
-echo "$1 $2 $3 $4" | awk '{ printf "mean curves,%.0f,%.2f,%.0f,%.2f,%.4f,%.2f\n", $1 * 1e3, $2, $3 * 1e3, $4, $3 / $1, $4 - $2 }' \
+set -- $(smoothed_peak "$out/soil.mean.dat" $mob) $(smoothed_peak "$out/grid.mean.dat" $mob)
+echo "$1 $2 $3 $4 $5 $6" | awk '{ printf "mean curves,%.0f,%.2f,%.0f,%.2f,%.4f,%.2f,%.2f,%.2f,%.2f\n", $1 * 1e3, $2, $4 * 1e3, $5, $4 / $1, $5 - $2, $3, $6, $6 - $3 }' \
   >> "$out/seeds.csv.tmp"
 mv "$out/seeds.csv.tmp" "$out/seeds.csv"
 gnuplot <<GP

@@ -3,7 +3,9 @@
 # aggregate alone rises linearly to a plateau of 30 + 10 (s - 1) kPa over 6.4-9.6 mm, then falls
 # to half of it at 20 mm; the interface's plateau is 45 + 10 (s - 1) kPa over 10.4-13.6 mm. The
 # reports give the peaks at 8 and 12 mm. Expected per packing a = 1.5 and 1.375, delay 4 mm, their
-# means 1.4375 and 4; the mean curves' plateaus 35 and 50 kPa (a = 1.4286), 4 mm apart. A missing
+# means 1.4375 and 4; the mean curves' plateaus 35 and 50 kPa (a = 1.4286), 4 mm apart. Each
+# curve mobilises 90 % of its peak on its linear rise, at 0.9 x0: 5.76 and 9.36 mm, 3.6 mm apart
+# (to a 0.25 mm bin), on every packing and on the mean curves. A missing
 # run ends with one line naming the file, exit 2 and nothing new written.
 set -e
 src=$1
@@ -23,11 +25,14 @@ sh "$src/examples/04-direct-shear/seeds.sh" "$work" "1 2" 50 > /dev/null
 csv=$work/seeds.csv
 row() { awk -F, -v r="$1" '$1 == r' "$csv"; }
 fail() { echo "shear_seeds: $1"; cat "$csv"; exit 1; }
-[ "$(row 1)" = "1,30000,8.00,45000,12.00,1.5000,4.00" ] || fail "packing 1: $(row 1)"
-[ "$(row 2)" = "2,40000,8.00,55000,12.00,1.3750,4.00" ] || fail "packing 2: $(row 2)"
-[ "$(row 'mean of 2')" = "mean of 2,35000,8.00,50000,12.00,1.4375,4.00" ] || fail "mean: $(row 'mean of 2')"
+# the mobilisation displacements (columns 8-10) at most 0.3 mm (a bin, read at its centre) after 5.76 and 9.36 mm, 3.6 mm apart
+mobilised() { awk -F, 'function after(x, a) { return x >= a && x <= a + 0.3 } { exit !(after($8, 5.76) && after($9, 9.36) && ($10 - 3.6)^2 <= 0.09) }'; }
+[ "$(row 1 | cut -d, -f1-7)" = "1,30000,8.00,45000,12.00,1.5000,4.00" ] || fail "packing 1: $(row 1)"
+[ "$(row 2 | cut -d, -f1-7)" = "2,40000,8.00,55000,12.00,1.3750,4.00" ] || fail "packing 2: $(row 2)"
+[ "$(row 'mean of 2' | cut -d, -f1-7)" = "mean of 2,35000,8.00,50000,12.00,1.4375,4.00" ] || fail "mean: $(row 'mean of 2')"
 echo "$(row 'mean curves')" | awk -F, '{ exit !($2 == 35000 && $4 == 50000 && $6 == 1.4286 && $7 == 4.00 &&
   $3 >= 6.4 && $3 <= 9.6 && $5 >= 10.4 && $5 <= 13.6) }' || fail "mean curves: $(row 'mean curves')"
+for r in 1 2 'mean of 2' 'mean curves'; do row "$r" | mobilised || fail "mobilisation, $r: $(row "$r")"; done
 [ -s "$work/seeds.png" ] || fail "no seeds.png"
 rm "$work/seed2/direct-shear/grid-50kPa/report.csv"
 if msg=$(sh "$src/examples/04-direct-shear/seeds.sh" "$work" "1 2" 50 2>&1 >/dev/null); then fail "a missing run passed"; fi
