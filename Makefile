@@ -100,7 +100,7 @@ BALLAST_GRIDS ?= seed003-triangular75 seed003-square65
 BALLAST_SEEDS ?= 1 2 3
 BALLAST_THREADS ?= auto
 # The pull's rate and distance (empty: the scene's 5 mm/s over 20 mm). The quasi-static runs of
-# the rate check take e.g. BALLAST_RATE=0.625mm BALLAST_PULL=15mm (docs/validation.md).
+# the rate check take e.g. BALLAST_RATE=0.625mm/s BALLAST_PULL=15mm (docs/validation.md).
 BALLAST_RATE  ?=
 BALLAST_PULL  ?=
 # BALLAST_SETTLE=25s: the normal load lasts until the plate rests (settles slower than 0.02 mm/s
@@ -299,7 +299,7 @@ $(OUT)/pullout-ballast/%/report.csv: $(OUT)/pullout-ballast/clumps.h5
 	  --set grid.g.file=$(OUT)/pullout-ballast/$*/grid.h5 --set protocol.library=$(OUT)/pullout-ballast/clumps.h5 \
 	  --set protocol.seed=$(SEED) $(if $(BALLAST_RATE),--set protocol.pull_rate=$(BALLAST_RATE)) \
 	  $(if $(BALLAST_PULL),--set protocol.pull_distance=$(BALLAST_PULL)) \
-	  $(if $(BALLAST_SETTLE),--set protocol.normal_load_time=$(BALLAST_SETTLE) --set protocol.plate_rest_speed=0.02mm) \
+	  $(if $(BALLAST_SETTLE),--set protocol.normal_load_time=$(BALLAST_SETTLE) --set protocol.plate_rest_speed=0.02mm/s) \
 	  $(if $(BALLAST_DENSE),$(BALLAST_DENSE_SET)) $(if $(BALLAST_PMS),--set protocol.pull_mass_scaling=$(BALLAST_PMS)) \
 	  --vtk $(OUT)/pullout-ballast/$*/vtk
 	$(BUILD)/postproc/postproc curves $(OUT)/pullout-ballast/$*/run.h5 --stage pull --x pullout.displacement \

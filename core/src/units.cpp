@@ -17,7 +17,7 @@ struct UnitRow {
 
 constexpr double kPi = 3.14159265358979323846;
 
-constexpr std::array<UnitRow, 28> kUnits{{
+constexpr std::array<UnitRow, 35> kUnits{{
     {"m", Dim::Length, 1.0},          {"cm", Dim::Length, 1e-2},
     {"mm", Dim::Length, 1e-3},        {"um", Dim::Length, 1e-6},
     {"Pa", Dim::Stress, 1.0},         {"kPa", Dim::Stress, 1e3},
@@ -30,6 +30,10 @@ constexpr std::array<UnitRow, 28> kUnits{{
     {"s", Dim::Time, 1.0},            {"ms", Dim::Time, 1e-3},
     {"us", Dim::Time, 1e-6},          {"min", Dim::Time, 60.0},
     {"rad", Dim::Angle, 1.0},         {"deg", Dim::Angle, kPi / 180.0},
+    {"m/s", Dim::Velocity, 1.0},      {"cm/s", Dim::Velocity, 1e-2},
+    {"mm/s", Dim::Velocity, 1e-3},    {"mm/min", Dim::Velocity, 1e-3 / 60.0},
+    {"m/min", Dim::Velocity, 1.0 / 60.0}, {"m/s2", Dim::Acceleration, 1.0},
+    {"m/s^2", Dim::Acceleration, 1.0},
     {"-", Dim::None, 1.0},            {"%", Dim::None, 1e-2},
     {"1", Dim::None, 1.0},            {"", Dim::None, 1.0},
 }};
@@ -55,6 +59,8 @@ const char* dim_name(Dim d) {
   case Dim::LineStiffness: return "stiffness per area";
   case Dim::Time: return "time";
   case Dim::Angle: return "angle";
+  case Dim::Velocity: return "velocity";
+  case Dim::Acceleration: return "acceleration";
   }
   return "?";
 }
@@ -70,6 +76,8 @@ const char* si_unit(Dim d) {
   case Dim::LineStiffness: return "N/m3";
   case Dim::Time: return "s";
   case Dim::Angle: return "rad";
+  case Dim::Velocity: return "m/s";
+  case Dim::Acceleration: return "m/s2";
   }
   return "?";
 }
@@ -103,6 +111,22 @@ double parse_quantity(std::string_view text, Dim d, std::string_view default_uni
   if (unit.empty())
     unit = default_unit.empty() ? std::string_view(si_unit(d)) : default_unit;
   return value * unit_factor(unit, d, where);
+}
+
+std::string units_markdown() {
+  std::string out = "| dimension | units |\n|---|---|\n";
+  for (Dim d : {Dim::Length, Dim::Stress, Dim::Density, Dim::Force, Dim::Stiffness, Dim::LineStiffness, Dim::Time,
+                Dim::Angle, Dim::Velocity, Dim::Acceleration, Dim::None}) {
+    out += std::string("| ") + dim_name(d) + " |";
+    const char* sep = " ";
+    for (const auto& row : kUnits)
+      if (row.dim == d && !row.name.empty()) {
+        out += sep + std::string("`") + std::string(row.name) + "`";
+        sep = ", ";
+      }
+    out += " |\n";
+  }
+  return out;
 }
 
 } // namespace interlock

@@ -44,13 +44,13 @@ void declare_wall(ParamSet& p) {
   p.vec3("u", "1 0 0", Dim::None, "", "first in-plane axis of a rectangle (normal to `normal`)");
   p.real("half_u", "0", Dim::Length, "m", 0, kInf, false, "rectangle half-extent along u (0: infinite plane)");
   p.real("half_v", "0", Dim::Length, "m", 0, kInf, false, "rectangle half-extent along normal x u (0: infinite)");
-  p.vec3("velocity", "0 0 0", Dim::Length, "m", "velocity, m/s (velocity control)");
+  p.vec3("velocity", "0 0 0", Dim::Velocity, "m/s", "velocity (velocity control)");
   p.text("material", "wall", "material name");
   p.real("servo_stress", "0", Dim::Stress, "kPa", 0, kInf, false,
          "target normal stress; > 0 switches the wall to stress control along its normal");
   p.real("servo_area", "0", Dim::None, "", 0, kInf, false, "area for the servo stress, m2 (0: the rectangle's)");
   p.real("servo_gain", "1e-6", Dim::None, "", 0, kInf, false, "servo gain, m/s per Pa");
-  p.real("servo_max_speed", "0.1", Dim::None, "", 0, kInf, false, "servo speed limit, m/s");
+  p.real("servo_max_speed", "0.1", Dim::Velocity, "m/s", 0, kInf, false, "servo speed limit");
   p.real("load", "0", Dim::Force, "N", 0, kInf, false,
          "> 0 makes the wall a dead weight (a surcharge plate): pressed towards the spheres by this force "
          "along its normal, moving along it under that and their push (not with servo_stress)");
@@ -66,7 +66,7 @@ void declare_membrane(ParamSet& p) {
   p.integer("segments", 12, 3, 1000, "segments around the circumference (seed 004: 12)");
   p.real("pressure", "34.5", Dim::Stress, "kPa", 0, kInf, true, "confining stress each segment servos to");
   p.real("gain", "1e-6", Dim::None, "", 0, kInf, true, "servo gain, m/s per Pa");
-  p.real("max_speed", "0.05", Dim::None, "", 0, kInf, true, "servo speed limit, m/s");
+  p.real("max_speed", "0.05", Dim::Velocity, "m/s", 0, kInf, true, "servo speed limit");
   p.text("material", "membrane", "material of the segments (seed 004: frictionless against ballast)");
 }
 
@@ -74,7 +74,7 @@ void declare_grid(ParamSet& p) {
   p.text("file", "", "specimen file from gridgen (grid.h5)");
   p.vec3("offset", "0 0 0", Dim::Length, "m", "added to the grid's coordinates");
   p.text("material", "grid", "contact material of the grid spheres");
-  p.vec3("clamp_velocity", "0 0 0", Dim::Length, "m", "velocity of the clamp spheres, m/s");
+  p.vec3("clamp_velocity", "0 0 0", Dim::Velocity, "m/s", "velocity of the clamp spheres");
   p.real("bond_emod_scale", "1", Dim::None, "", 0, kInf, true,
          "multiplies the bond modulus E* of every bond class in the file (calibration)");
 }
@@ -110,7 +110,7 @@ void declare_run(ParamSet& p) {
   p.real("duration", "0.1", Dim::Time, "s", 0, kInf, true, "simulated time");
   p.real("dt", "0", Dim::Time, "s", 0, kInf, false, "time step (0: critical estimate x dt_safety)");
   p.real("dt_safety", "0.5", Dim::None, "", 0, 1, true, "safety factor on the critical time step");
-  p.vec3("gravity", "0 0 -9.81", Dim::Length, "m", "gravity, m/s2");
+  p.vec3("gravity", "0 0 -9.81", Dim::Acceleration, "m/s2", "gravity");
   p.real("local_damping", "0", Dim::None, "", 0, 1, false, "PFC local damping alpha (seeds: 0.7)");
   p.real("density_scaling", "1", Dim::None, "", 0, kInf, true,
          "multiplies every mass and moment of inertia (quasi-static runs; the time step grows "
@@ -252,7 +252,10 @@ Scene read_scene(const std::string& path, const std::vector<std::string>& overri
 }
 
 std::string scene_reference_markdown() {
-  std::string out = "## [run]\n\n";
+  std::string out = "# Scene keys\n\nA quantity is a number and a unit, `\"65 mm\"`, `\"2.5 mm/s\"`, `\"50 kPa\"`; a "
+                    "bare number is in the unit the key's row names. A unit of another dimension (a "
+                    "speed written `\"2.5 mm\"`) is refused by name.\n\n" +
+                    units_markdown() + "\n## [run]\n\n";
   ParamSet r;
   declare_run(r);
   out += r.markdown();

@@ -17,6 +17,14 @@ TEST_CASE("quantities convert to SI and reject wrong units", "[units]") {
   CHECK(parse_quantity("4e4 MPa", Dim::Stress, "MPa", "t") == Approx(4e10));
   CHECK(parse_quantity("1.5 g/cm3", Dim::Density, "", "t") == Approx(1500));
   CHECK(parse_quantity("90 deg", Dim::Angle, "", "t") == Approx(std::acos(0.0)));
+  CHECK(parse_quantity("2.5 mm/s", Dim::Velocity, "", "t") == Approx(2.5e-3));
+  CHECK(parse_quantity("2.5", Dim::Velocity, "mm/s", "t") == Approx(2.5e-3));
+  CHECK(parse_quantity("1 mm/min", Dim::Velocity, "mm/s", "t") == Approx(1e-3 / 60));
+  CHECK(parse_quantity("0.3", Dim::Velocity, "", "t") == Approx(0.3));
+  CHECK(parse_quantity("-9.81 m/s2", Dim::Acceleration, "", "t") == Approx(-9.81));
+  // a rate written as a length (the displacement a second) is refused, naming the key
+  CHECK_THROWS_WITH(parse_quantity("2.5 mm", Dim::Velocity, "mm/s", "shear_rate"),
+                    Contains("shear_rate") && Contains("length") && Contains("velocity"));
   CHECK_THROWS_WITH(parse_quantity("65 kPa", Dim::Length, "mm", "aperture"),
                     Contains("aperture") && Contains("stress"));
   CHECK_THROWS_WITH(parse_quantity("nan", Dim::Length, "mm", "x"), Contains("not a finite"));

@@ -127,7 +127,7 @@ compact_speed = 0.5
 prep_mu_factor = 0.1
 normal_stress = "25 kPa"
 stress_tolerance = 0.1
-shear_rate = "10 mm"
+shear_rate = "10 mm/s"
 ramp = "0.3 mm"
 shear_distance = "2 mm"
 )" << extra;

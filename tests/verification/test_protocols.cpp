@@ -143,7 +143,7 @@ compact_speed = 0.5
 prep_mu_factor = 0.1
 normal_stress = "25 kPa"
 stress_tolerance = 0.03
-pull_rate = "20 mm"
+pull_rate = "20 mm/s"
 ramp = "0.3 mm"
 pull_distance = "1 mm"
 pull_mass_scaling = 2e3
@@ -387,7 +387,7 @@ TEST_CASE("pullout: with plate_rest_speed the dead weight's loading ends only on
   // target with the ratio below 1, the plate still going down faster than v_rest.
   constexpr double v_rest = 0.5e-3, window = 0.05; // m/s, s
   const auto [r, out] = dead_weight_pullout(
-      "pull_rest", "", "--set protocol.ubf=1 --set protocol.plate_rest_speed=0.5mm --set protocol.plate_rest_window=0.05s");
+      "pull_rest", "", "--set protocol.ubf=1 --set protocol.plate_rest_speed=0.5mm/s --set protocol.plate_rest_window=0.05s");
   INFO(r.err);
   REQUIRE(r.code == 0);
   const double v = report_value(out, "normal.load.settling_speed [m/s]");
@@ -504,7 +504,7 @@ std::string extension_scene(const std::string& name, const std::string& grid) {
   std::ofstream(path) << "[run]\nlocal_damping = 0.7\ndensity_scaling = 1e4\nseries_interval = \"1 ms\"\n"
                       << "[material.grid]\ndensity = 972\n[contact.default]\nemod = \"6e2 MPa\"\nmu = 0.43\n"
                       << "[grid.g]\nfile = \"" << grid << "\"\n"
-                      << "[protocol]\ntest = \"aperture-extension\"\npull_rate = \"40 mm\"\nmax_force = \"0.12 kN\"\n"
+                      << "[protocol]\ntest = \"aperture-extension\"\npull_rate = \"40 mm/s\"\nmax_force = \"0.12 kN\"\n"
                       << "report_force = \"0.1 kN\"\nimperfection = \"0.5 mm\"\n";
   return path.string();
 }

@@ -268,6 +268,9 @@ TEST_CASE("bad scenes: one line naming the key, non-zero exit, no run file", "[s
       {"[wall.lid]\npoint = [0, 0, 0.2]\nnormal = [0, 0, -1]\nservo_stress = \"5 kPa\"\nservo_area = 0.01\n"
        "load = \"20 N\"\nmaterial = \"wall\"\n", "load = '20 N'"},
       {"[wall.lid]\npoint = [0, 0, 0.2]\nnormal = [0, 0, -1]\nload = \"-20 N\"\nmaterial = \"wall\"\n", "load"},
+      // a speed written as a length: refused, naming the key and the dimension it wants
+      {"[wall.q]\nvelocity = \"0 0 -5 mm\"\nmaterial = \"wall\"\n", "velocity"},
+      {"[wall.q]\nvelocity = \"0 0 -5 mm\"\nmaterial = \"wall\"\n", "expected a velocity"},
   };
   for (const auto& c : cases) {
     fs::remove(out);

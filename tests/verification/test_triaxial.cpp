@@ -103,7 +103,7 @@ TEST_CASE("triaxial, reduced: confinement, two load cycles, settlement per cycle
 
 TEST_CASE("triaxial, monotonic: the platen at a constant rate under the confinement: peak deviator, friction angle, "
           "volumetric strain, one prepared specimen at two rates", "[verification][protocol]") {
-  const auto scene = confined("tri_m", "grid = \"none\"\nloading = \"monotonic\"\naxial_rate = \"2.5 mm\"\n"
+  const auto scene = confined("tri_m", "grid = \"none\"\nloading = \"monotonic\"\naxial_rate = \"2.5 mm/s\"\n"
                                         "axial_strain = 0.04\n");
   const auto state = state_of("tri_m");
   const auto out = (cli_dir() / "tri_mono_run.h5").string();
@@ -153,7 +153,7 @@ TEST_CASE("triaxial, monotonic: the platen at a constant rate under the confinem
 
   // The same specimen at twice the rate: the rate is a loading key, the confinement is not.
   const auto fast = (cli_dir() / "tri_mono_fast.h5").string();
-  r = solver(scene + " -q -o " + fast + " --set run.start_from=" + state + " --set protocol.axial_rate=5mm");
+  r = solver(scene + " -q -o " + fast + " --set run.start_from=" + state + " --set protocol.axial_rate=5mm/s");
   REQUIRE(r.code == 0);
   CHECK(report_value(fast, "compression.rate [m/s]") == Approx(5e-3));
   CHECK(report_value(fast, "specimen.height [m]") == h0);

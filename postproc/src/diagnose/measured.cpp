@@ -31,7 +31,7 @@ double unit_of(const std::string& header, std::string& name, std::string& unit, 
     return 1;
   if (u == "%")
     return 0.01;
-  for (Dim d : {Dim::Length, Dim::Stress, Dim::Force, Dim::Stiffness, Dim::Time, Dim::Density, Dim::Angle})
+  for (Dim d : {Dim::Length, Dim::Stress, Dim::Force, Dim::Stiffness, Dim::Time, Dim::Density, Dim::Angle, Dim::Velocity})
     try {
       return unit_factor(u, d, where);
     } catch (const Error&) {

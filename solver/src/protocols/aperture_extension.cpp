@@ -25,7 +25,7 @@ void declare_aperture_extension(ParamSet& p) {
   p.text("grid", "", "the [grid.NAME] to test, two apertures along MD (x) and one along CMD (gridgen --apertures 2x1)");
   p.real("grip_width", "20", Dim::Length, "mm", 0, kInf, true, "width of each grip around the middle of an end transverse rib");
   p.real("grip_length", "10", Dim::Length, "mm", 0, kInf, true, "depth of each grip from the specimen's end along MD");
-  p.real("pull_rate", "20", Dim::Length, "mm", 0, kInf, true, "speed of the moving grip after the ramp, mm/s");
+  p.real("pull_rate", "20", Dim::Velocity, "mm/s", 0, kInf, true, "speed of the moving grip after the ramp");
   p.real("ramp", "0.5", Dim::Length, "mm", 0, kInf, false, "the speed rises linearly from zero over this displacement");
   p.real("max_force", "0.35", Dim::Force, "kN", 0, kInf, true, "the test ends when the force reaches this");
   p.real("max_displacement", "40", Dim::Length, "mm", 0, kInf, true, "or when the grip has moved this far");

@@ -43,8 +43,8 @@ void declare_direct_shear(ParamSet& p) {
   p.real("end_gap", "2", Dim::Length, "mm", 0, kInf, false,
          "clearance between the grid's leading end and the lower box's leading wall");
   prep::declare_normal_load(p, "50", "normal stress on the top plate (seed 001: 50, 100, 150, 200 kPa)");
-  p.real("shear_rate", "2", Dim::Length, "mm", 0, kInf, true,
-         "lower box speed after the ramp, mm/s (seed 001: 1 mm/min in the laboratory)");
+  p.real("shear_rate", "2", Dim::Velocity, "mm/s", 0, kInf, true,
+         "lower box speed after the ramp (seed 001: 1 mm/min in the laboratory)");
   p.real("ramp", "1", Dim::Length, "mm", 0, kInf, false, "the rate rises linearly from zero over this displacement");
   p.real("shear_distance", "30", Dim::Length, "mm", 0, kInf, true,
          "lower box displacement at the end (seed 001: 30 mm); at most (lower - upper length) / 2");

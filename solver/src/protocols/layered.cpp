@@ -29,14 +29,14 @@ void declare_normal_load(ParamSet& p, const char* stress_default, const char* st
          "plate = weight: the plate's mass, kg (0: the load's own, stress x area / 9.81 m/s2); the run's "
          "density scaling multiplies it like the spheres'");
   p.real("servo_gain", "2e-6", Dim::None, "", 0, kInf, true, "top plate servo gain, m/s per Pa");
-  p.real("servo_max_speed", "0.05", Dim::None, "", 0, kInf, true, "top plate servo speed limit, m/s");
+  p.real("servo_max_speed", "0.05", Dim::Velocity, "m/s", 0, kInf, true, "top plate servo speed limit");
   p.real("stress_tolerance", "0.03", Dim::None, "", 0, 1, true,
          "the loading stage ends when the plate stress is within this fraction of the target");
   p.real("normal_load_time", "0", Dim::Time, "s", 0, kInf, false,
          "the loading stage's longest duration in simulated time (0: the preparation's deposit_time + "
          "settle_time, scaled like them); a dead weight on a loose specimen settles for longer");
-  p.real("plate_rest_speed", "0", Dim::Length, "mm", 0, kInf, false,
-         "plate = weight: the loading stage ends only once the plate settled slower than this, mm/s, over "
+  p.real("plate_rest_speed", "0", Dim::Velocity, "mm/s", 0, kInf, false,
+         "plate = weight: the loading stage ends only once the plate settled slower than this over "
          "the last plate_rest_window (0: not asked; the stress and the unbalanced force ratio alone)");
   p.real("plate_rest_window", "1", Dim::Time, "s", 0, kInf, true,
          "plate = weight: the window of simulated time over which plate_rest_speed is measured");

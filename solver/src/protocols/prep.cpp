@@ -44,8 +44,8 @@ void declare_specimen(ParamSet& p) {
   p.integer("seed", 1, 0, 2147483647, "packing seed (sizes, positions, orientations, templates)");
   p.real("deposit_time", "1", Dim::Time, "s", 0, kInf, true, "longest deposition under gravity");
   p.real("settle_time", "0.5", Dim::Time, "s", 0, kInf, true, "longest settling in each equilibrium stage");
-  p.real("compact_speed", "0.1", Dim::None, "", 0, kInf, true,
-         "compaction plate speed, m/s (these times and speeds are at the real density: with density "
+  p.real("compact_speed", "0.1", Dim::Velocity, "m/s", 0, kInf, true,
+         "compaction plate speed (these times and speeds are at the real density: with density "
          "scaling f, times are multiplied and speeds divided by sqrt(f))");
   p.real("compact_cap", "100", Dim::Stress, "kPa", 0, kInf, true,
          "the compaction plate pauses while its stress is above this (the stage ends at the target "

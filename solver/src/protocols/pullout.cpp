@@ -41,8 +41,8 @@ void declare_pullout(ParamSet& p) {
   p.real("embed", "15", Dim::Length, "mm", 0, kInf, false,
          "distance of the grid's first junction column behind the front wall");
   prep::declare_normal_load(p, "25", "normal stress on the top plate (seed 000: 12.5, 25, 50 kPa)");
-  p.real("pull_rate", "5", Dim::Length, "mm", 0, kInf, true,
-         "clamp speed after the ramp, mm/s (seed 003: 5 mm/s; seed 000: 1 mm/min in the laboratory)");
+  p.real("pull_rate", "5", Dim::Velocity, "mm/s", 0, kInf, true,
+         "clamp speed after the ramp (seed 003: 5 mm/s; seed 000: 1 mm/min in the laboratory)");
   p.real("ramp", "1.5", Dim::Length, "mm", 0, kInf, false, "the rate rises linearly from zero over this clamp displacement (seed 002: 1-2 mm)");
   p.real("pull_distance", "45", Dim::Length, "mm", 0, kInf, true, "clamp displacement at the end (seed 000: 45 mm)");
   p.choice("clamp", "slack", {"slack", "held"},

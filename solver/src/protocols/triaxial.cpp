@@ -39,7 +39,7 @@ void declare_triaxial(ParamSet& p) {
   p.real("grid_clearance", "5", Dim::Length, "mm", 0, kInf, false, "the grid is cut to a disc this much inside the membrane");
   p.real("confining_stress", "34.5", Dim::Stress, "kPa", 0, kInf, true, "confining stress of the membrane (seed 004: 34.5 kPa)");
   p.real("membrane_gain", "1e-6", Dim::None, "", 0, kInf, true, "membrane segment servo gain, m/s per Pa");
-  p.real("membrane_max_speed", "0.05", Dim::None, "", 0, kInf, true, "membrane segment servo speed limit, m/s");
+  p.real("membrane_max_speed", "0.05", Dim::Velocity, "m/s", 0, kInf, true, "membrane segment servo speed limit");
   p.real("deviator", "172.3", Dim::Stress, "kPa", 0, kInf, true, "haversine deviator stress amplitude (seed 004: 172.3 kPa)");
   p.real("load_time", "0.4", Dim::Time, "s", 0, kInf, true, "haversine load pulse duration (seed 004: 0.4 s)");
   p.real("rest_time", "0.6", Dim::Time, "s", 0, kInf, false, "rest between pulses (seed 004: 0.6 s)");
@@ -47,8 +47,8 @@ void declare_triaxial(ParamSet& p) {
   p.choice("loading", "cyclic", {"cyclic", "monotonic"},
            "cyclic: the haversine deviator pulses (seed 004); monotonic: the platen moves down at axial_rate to "
            "axial_strain under the same confinement (the strength test a clump model is calibrated to)");
-  p.real("axial_rate", "2.5", Dim::Length, "mm", 0, kInf, true,
-         "monotonic loading: platen speed after the ramp, mm/s (the small example: 2.5 mm/s is quasi-static, "
+  p.real("axial_rate", "2.5", Dim::Velocity, "mm/s", 0, kInf, true,
+         "monotonic loading: platen speed after the ramp (the small example: 2.5 mm/s is quasi-static, "
          "docs/validation.md)");
   p.real("axial_ramp", "0.5", Dim::Length, "mm", 0, kInf, false,
          "monotonic loading: the platen speed rises linearly from zero over this displacement");
@@ -69,7 +69,7 @@ void declare_triaxial(ParamSet& p) {
          "the scene's): a heavy grid speeds up the preparation, a light one keeps the pulses free of its "
          "inertia");
   p.real("platen_gain", "4e-6", Dim::None, "", 0, kInf, true, "top platen servo gain, m/s per Pa");
-  p.real("platen_max_speed", "0.1", Dim::None, "", 0, kInf, true, "top platen servo speed limit, m/s");
+  p.real("platen_max_speed", "0.1", Dim::Velocity, "m/s", 0, kInf, true, "top platen servo speed limit");
   p.real("stress_tolerance", "0.05", Dim::None, "", 0, 1, true,
          "confinement ends when the platen and the mean membrane stress are within this fraction of the target");
 }

@@ -5,7 +5,7 @@
 
 namespace interlock {
 
-enum class Dim { None, Length, Stress, Density, Force, Stiffness, LineStiffness, Time, Angle };
+enum class Dim { None, Length, Stress, Density, Force, Stiffness, LineStiffness, Time, Angle, Velocity, Acceleration };
 
 const char* dim_name(Dim d);
 const char* si_unit(Dim d);
@@ -17,5 +17,8 @@ double unit_factor(std::string_view unit, Dim d, const std::string& where);
 // trailing garbage and units of the wrong dimension, naming `where` in the message.
 double parse_quantity(std::string_view text, Dim d, std::string_view default_unit,
                       const std::string& where);
+
+// The units parse_quantity accepts, one Markdown table row per dimension (for docs/scene.md).
+std::string units_markdown();
 
 } // namespace interlock
