@@ -16,7 +16,7 @@ SUDO := $(shell [ "$$(id -u)" = 0 ] || echo sudo)
 STAMP := $(BUILD)/.deps-ok
 
 .PHONY: deps configure build test demo bench clean rib-tension pullout direct-shear shear-run \
-  aperture-extension triaxial triaxial-run triaxial-strength pullout-ballast pullout-ballast-seeds direct-shear-seeds diagnose-demo diagnose-shear-proof \
+  aperture-extension triaxial triaxial-run triaxial-strength pullout-ballast pullout-ballast-seeds direct-shear-seeds direct-shear-rate diagnose-demo diagnose-shear-proof \
   FORCE
 
 # A pipeline's settings (grid, size, seed, scene keys) in OUT/<test>/settings.txt, rewritten only
@@ -261,6 +261,15 @@ direct-shear-seeds: $(foreach s,$(SHEAR_SEEDS),$(OUT)/direct-shear-seeds/seed$(s
 
 $(OUT)/direct-shear-seeds/seed%/direct-shear/summary.csv: | build
 	@$(MAKE) --no-print-directory direct-shear SEED=$* OUT=$(OUT)/direct-shear-seeds/seed$*
+
+# The rate check over the same packings: direct-shear-seeds at the scene's rate and at
+# SHEAR_HALF_RATE (half the scene's 2.5 mm/s), then rate.csv with the peaks' change per packing
+# and on their means (OUT/direct-shear-rate/direct-shear-seeds/rate.csv).
+SHEAR_HALF_RATE ?= 1.25mm/s
+direct-shear-rate: direct-shear-seeds
+	@$(MAKE) --no-print-directory direct-shear-seeds OUT=$(OUT)/direct-shear-rate \
+	  SHEAR_SIZE_$(SIZE)="$(SHEAR_SIZE_$(SIZE)) --set protocol.shear_rate=$(SHEAR_HALF_RATE)"
+	@examples/04-direct-shear/rate.sh $(OUT)/direct-shear-seeds $(OUT)/direct-shear-rate/direct-shear-seeds
 
 # One direct-shear run (used by the soil and grid rules above).
 shear-run:
