@@ -12,6 +12,9 @@ mean_curves() {
   awk -v m=$# '{ t[$1] += $2; n[$1]++ } END { for (x in t) if (n[x] == m) print x, t[x] / n[x], n[x] }' "$@" | sort -g
 }
 
+# The share of its peak at which a curve's mobilisation displacement s90 is read.
+s90_fraction=0.9
+
 # smoothed_peak FILE F: a binned curve averaged over a 1 mm centred window (0.25 mm bins):
 # "largest x_at_largest x_first" with x_first the first x at which the average reaches F times
 # its largest (how far the curve has to go to mobilise that share of its peak: read where a curve

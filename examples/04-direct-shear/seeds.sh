@@ -19,13 +19,11 @@ for s in $seeds; do
   done
 done
 fig() { awk -F, -v k="$2" '$1 == k { print $2 }' "$1/report.csv"; }
-# The share of its peak a curve has mobilised where its mobilisation displacement is read.
-mob=0.9
 for s in $seeds; do
   for k in soil grid; do bin_curve "$(run "$s" $k)/stress.csv" > "$(run "$s" $k)/binned.dat"; done
 done
-# first x at which a binned curve's 1 mm average reaches mob of its largest
-mobilised() { smoothed_peak "$1" $mob | awk '{ print $3 }'; }
+# first x at which a binned curve's 1 mm average reaches s90_fraction of its largest
+mobilised() { smoothed_peak "$1" $s90_fraction | awk '{ print $3 }'; }
 {
   echo "packing,tau_soil [Pa],s_soil [mm],tau_grid [Pa],s_grid [mm],a [-],peak_delay [mm],s90_soil [mm],s90_grid [mm],s90_delay [mm]"
   for s in $seeds; do
@@ -52,7 +50,7 @@ for k in soil grid; do
   plot="$plot, '$out/$k.mean.dat' using 1:2 with lines lw 4 lc $colour title '$k (mean of packings $seeds)'"
   colour=$((colour + 1))
 done
-set -- $(smoothed_peak "$out/soil.mean.dat" $mob) $(smoothed_peak "$out/grid.mean.dat" $mob)
+set -- $(smoothed_peak "$out/soil.mean.dat" $s90_fraction) $(smoothed_peak "$out/grid.mean.dat" $s90_fraction)
 echo "$1 $2 $3 $4 $5 $6" | awk '{ printf "mean curves,%.0f,%.2f,%.0f,%.2f,%.4f,%.2f,%.2f,%.2f,%.2f\n", $1 * 1e3, $2, $4 * 1e3, $5, $4 / $1, $5 - $2, $3, $6, $6 - $3 }' \
   >> "$out/seeds.csv.tmp"
 mv "$out/seeds.csv.tmp" "$out/seeds.csv"

@@ -14,7 +14,7 @@ get() { awk -F, -v k="$2" '$1 == k { print $2 }' "$1"; }
 # The shear band's thickness in mm and in D50 (postproc shear-band's summary line).
 band() { sed -n 's/.*thickness \([0-9.e+-]*\) mm = \([0-9.e+-]*\) D50.*/\1,\2/p' "$1/shear_band.csv"; }
 # The mobilisation displacement of a run's stress curve, mm.
-s90() { bin_curve "$1/stress.csv" > "$1/binned.dat"; smoothed_peak "$1/binned.dat" 0.9 | awk '{ printf "%.2f", $3 }'; }
+s90() { bin_curve "$1/stress.csv" > "$1/binned.dat"; smoothed_peak "$1/binned.dat" $s90_fraction | awk '{ printf "%.2f", $3 }'; }
 # PR_g at its largest over the shear's frames, and its share of the total where the total is largest.
 prg() { awk -F, '/^[0-9-]/ { if (n++ == 0 || $2 > m) m = $2; if (n == 1 || $5 > t) { t = $5; sh = $6 } } END { printf "%.6g,%.4f", m, sh }' "$1/resistance.csv"; }
 {
