@@ -114,9 +114,15 @@ double parse_quantity(std::string_view text, Dim d, std::string_view default_uni
 }
 
 std::string units_markdown() {
+  // One row per dimension, in the order the table first names it.
   std::string out = "| dimension | units |\n|---|---|\n";
-  for (Dim d : {Dim::Length, Dim::Stress, Dim::Density, Dim::Force, Dim::Stiffness, Dim::LineStiffness, Dim::Time,
-                Dim::Angle, Dim::Velocity, Dim::Acceleration, Dim::None}) {
+  for (size_t i = 0; i < kUnits.size(); ++i) {
+    const Dim d = kUnits[i].dim;
+    bool first = true;
+    for (size_t j = 0; j < i && first; ++j)
+      first = kUnits[j].dim != d;
+    if (!first)
+      continue;
     out += std::string("| ") + dim_name(d) + " |";
     const char* sep = " ";
     for (const auto& row : kUnits)
