@@ -17,7 +17,7 @@ struct UnitRow {
 
 constexpr double kPi = 3.14159265358979323846;
 
-constexpr std::array<UnitRow, 35> kUnits{{
+constexpr std::array<UnitRow, 46> kUnits{{
     {"m", Dim::Length, 1.0},          {"cm", Dim::Length, 1e-2},
     {"mm", Dim::Length, 1e-3},        {"um", Dim::Length, 1e-6},
     {"Pa", Dim::Stress, 1.0},         {"kPa", Dim::Stress, 1e3},
@@ -33,7 +33,12 @@ constexpr std::array<UnitRow, 35> kUnits{{
     {"m/s", Dim::Velocity, 1.0},      {"cm/s", Dim::Velocity, 1e-2},
     {"mm/s", Dim::Velocity, 1e-3},    {"mm/min", Dim::Velocity, 1e-3 / 60.0},
     {"m/min", Dim::Velocity, 1.0 / 60.0}, {"m/s2", Dim::Acceleration, 1.0},
-    {"m/s^2", Dim::Acceleration, 1.0},
+    {"m/s^2", Dim::Acceleration, 1.0}, {"kg", Dim::Mass, 1.0},
+    {"g", Dim::Mass, 1e-3},           {"t", Dim::Mass, 1e3},
+    {"m2", Dim::Area, 1.0},           {"m^2", Dim::Area, 1.0},
+    {"cm2", Dim::Area, 1e-4},         {"mm2", Dim::Area, 1e-6},
+    {"1/s", Dim::Rate, 1.0},          {"1/min", Dim::Rate, 1.0 / 60.0},
+    {"%/s", Dim::Rate, 1e-2},         {"%/min", Dim::Rate, 1e-2 / 60.0},
     {"-", Dim::None, 1.0},            {"%", Dim::None, 1e-2},
     {"1", Dim::None, 1.0},            {"", Dim::None, 1.0},
 }};
@@ -61,6 +66,9 @@ const char* dim_name(Dim d) {
   case Dim::Angle: return "angle";
   case Dim::Velocity: return "velocity";
   case Dim::Acceleration: return "acceleration";
+  case Dim::Mass: return "mass";
+  case Dim::Area: return "area";
+  case Dim::Rate: return "rate";
   }
   return "?";
 }
@@ -78,6 +86,9 @@ const char* si_unit(Dim d) {
   case Dim::Angle: return "rad";
   case Dim::Velocity: return "m/s";
   case Dim::Acceleration: return "m/s2";
+  case Dim::Mass: return "kg";
+  case Dim::Area: return "m2";
+  case Dim::Rate: return "1/s";
   }
   return "?";
 }

@@ -48,14 +48,14 @@ void declare_wall(ParamSet& p) {
   p.text("material", "wall", "material name");
   p.real("servo_stress", "0", Dim::Stress, "kPa", 0, kInf, false,
          "target normal stress; > 0 switches the wall to stress control along its normal");
-  p.real("servo_area", "0", Dim::None, "", 0, kInf, false, "area for the servo stress, m2 (0: the rectangle's)");
+  p.real("servo_area", "0", Dim::Area, "m2", 0, kInf, false, "area for the servo stress (0: the rectangle's)");
   p.real("servo_gain", "1e-6", Dim::None, "", 0, kInf, false, "servo gain, m/s per Pa");
   p.real("servo_max_speed", "0.1", Dim::Velocity, "m/s", 0, kInf, false, "servo speed limit");
   p.real("load", "0", Dim::Force, "N", 0, kInf, false,
          "> 0 makes the wall a dead weight (a surcharge plate): pressed towards the spheres by this force "
          "along its normal, moving along it under that and their push (not with servo_stress)");
-  p.real("mass", "0", Dim::None, "", 0, kInf, false,
-         "a dead weight's mass, kg (0: the load's own, load / 9.81 m/s2); density_scaling multiplies it");
+  p.real("mass", "0", Dim::Mass, "kg", 0, kInf, false,
+         "a dead weight's mass (0: the load's own, load / 9.81 m/s2); density_scaling multiplies it");
 }
 
 void declare_membrane(ParamSet& p) {

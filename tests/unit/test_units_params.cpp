@@ -22,6 +22,16 @@ TEST_CASE("quantities convert to SI and reject wrong units", "[units]") {
   CHECK(parse_quantity("1 mm/min", Dim::Velocity, "mm/s", "t") == Approx(1e-3 / 60));
   CHECK(parse_quantity("0.3", Dim::Velocity, "", "t") == Approx(0.3));
   CHECK(parse_quantity("-9.81 m/s2", Dim::Acceleration, "", "t") == Approx(-9.81));
+  CHECK(parse_quantity("3.5", Dim::Mass, "kg", "t") == Approx(3.5));
+  CHECK(parse_quantity("350 g", Dim::Mass, "kg", "t") == Approx(0.35));
+  CHECK(parse_quantity("150 cm2", Dim::Area, "m2", "t") == Approx(0.015));
+  CHECK(parse_quantity("10 %/min", Dim::Rate, "1/s", "t") == Approx(0.1 / 60));
+  CHECK(parse_quantity("2", Dim::Rate, "1/s", "t") == Approx(2.0));
+  // a strain rate written as a bare percentage, a mass as a force: refused, naming the key
+  CHECK_THROWS_WITH(parse_quantity("10 %", Dim::Rate, "1/s", "strain_rate"),
+                    Contains("strain_rate") && Contains("dimensionless") && Contains("rate"));
+  CHECK_THROWS_WITH(parse_quantity("34 N", Dim::Mass, "kg", "platen_mass"),
+                    Contains("platen_mass") && Contains("force") && Contains("mass"));
   // a rate written as a length (the displacement a second) is refused, naming the key
   CHECK_THROWS_WITH(parse_quantity("2.5 mm", Dim::Velocity, "mm/s", "shear_rate"),
                     Contains("shear_rate") && Contains("length") && Contains("velocity"));

@@ -104,6 +104,7 @@ TEST_CASE("protocol keys are validated: one line naming the key", "[protocol][er
       {"colour = 3\n", "", "colour"},
       {"", " --set protocol.nokey=1", "nokey"},
       {"", " --set protocol.strain_rate=NaN", "strain_rate"},
+      {"", " --set protocol.strain_rate=2mm/s", "velocity"}, // a rate, not a speed
   };
   for (const auto& c : cases) {
     INFO(c.expect);

@@ -25,8 +25,8 @@ void declare_normal_load(ParamSet& p, const char* stress_default, const char* st
   p.choice("plate", "servo", {"servo", "weight"},
            "servo: the top plate servos to the normal stress (seeds 000, 001); weight: it is a dead weight "
            "of that stress on the specimen, a surcharge plate (seed 002), free to settle and to rise");
-  p.real("plate_mass", "0", Dim::None, "", 0, kInf, false,
-         "plate = weight: the plate's mass, kg (0: the load's own, stress x area / 9.81 m/s2); the run's "
+  p.real("plate_mass", "0", Dim::Mass, "kg", 0, kInf, false,
+         "plate = weight: the plate's mass (0: the load's own, stress x area / 9.81 m/s2); the run's "
          "density scaling multiplies it like the spheres'");
   p.real("servo_gain", "2e-6", Dim::None, "", 0, kInf, true, "top plate servo gain, m/s per Pa");
   p.real("servo_max_speed", "0.05", Dim::Velocity, "m/s", 0, kInf, true, "top plate servo speed limit");

@@ -26,8 +26,8 @@ void declare_rib_tension(ParamSet& p) {
          "keep only a strip this wide around the rib line nearest the middle (single-rib specimen, "
          "e.g. 20 mm); 0: the whole grid");
   p.real("grip_length", "10", Dim::Length, "mm", 0, kInf, true, "length held by each grip");
-  p.real("strain_rate", "1", Dim::None, "", 0, kInf, true,
-         "gauge strain rate, 1/s (ASTM D6637: 10 %/min in the laboratory; DEM runs faster, see the "
+  p.real("strain_rate", "1", Dim::Rate, "1/s", 0, kInf, true,
+         "gauge strain rate (ASTM D6637: 10 %/min in the laboratory; DEM runs faster, see the "
          "rate check in docs/validation.md)");
   p.real("ramp_strain", "0.002", Dim::None, "", 0, 1, false, "the grip speed rises linearly from zero over this strain");
   p.real("max_strain", "0.15", Dim::None, "", 0, 10, true, "strain at which the test ends");

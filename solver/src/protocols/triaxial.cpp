@@ -61,8 +61,8 @@ void declare_triaxial(ParamSet& p) {
            "under it and the specimen's push with platen_mass; servo: the platen servos to that stress (its "
            "gain capped by its contacts' stiffness over the step, so a fast pulse lags and a specimen at "
            "failure settles the faster the shorter the step: compare runs of different steps under load)");
-  p.real("platen_mass", "3.5", Dim::None, "", 0, kInf, false,
-         "platen = load: the platen's mass, kg (3.5: a 150 mm steel platen 25 mm thick; 0: its confining "
+  p.real("platen_mass", "3.5", Dim::Mass, "kg", 0, kInf, false,
+         "platen = load: the platen's mass (3.5: a 150 mm steel platen 25 mm thick; 0: its confining "
          "load's own, load / 9.81 m/s2); the run's density scaling multiplies it like the spheres'");
   p.real("load_mass_scaling", "0", Dim::None, "", 0, kInf, false,
          "the grid material's mass scaling from the loading on (the first cycle or the compression; 0: keep "

@@ -5,7 +5,8 @@
 
 namespace interlock {
 
-enum class Dim { None, Length, Stress, Density, Force, Stiffness, LineStiffness, Time, Angle, Velocity, Acceleration };
+enum class Dim { None, Length, Stress, Density, Force, Stiffness, LineStiffness, Time, Angle, Velocity, Acceleration,
+                 Mass, Area, Rate };
 
 const char* dim_name(Dim d);
 const char* si_unit(Dim d);
