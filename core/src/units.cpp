@@ -93,17 +93,24 @@ const char* si_unit(Dim d) {
   return "?";
 }
 
+namespace {
+// The dimension as a noun phrase for messages: "a length", "a dimensionless number".
+std::string a_quantity(Dim d) {
+  return d == Dim::None ? std::string("a dimensionless number") : std::string("a ") + dim_name(d);
+}
+} // namespace
+
 double unit_factor(std::string_view unit, Dim d, const std::string& where) {
   unit = trim(unit);
   for (const auto& row : kUnits) {
     if (row.name == unit) {
       if (row.dim != d && !(d == Dim::None && unit.empty()))
-        fail(where, "unit '" + std::string(unit) + "' is a " + dim_name(row.dim) + ", expected a " +
-                        dim_name(d) + " (e.g. " + si_unit(d) + ")");
+        fail(where, "unit '" + std::string(unit) + "' is for " + a_quantity(row.dim) + ", expected " +
+                        a_quantity(d) + " (e.g. " + si_unit(d) + ")");
       return row.factor;
     }
   }
-  fail(where, "unknown unit '" + std::string(unit) + "' (expected a " + dim_name(d) + ", e.g. " +
+  fail(where, "unknown unit '" + std::string(unit) + "' (expected " + a_quantity(d) + ", e.g. " +
                   si_unit(d) + ")");
 }
 

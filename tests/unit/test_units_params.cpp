@@ -29,9 +29,10 @@ TEST_CASE("quantities convert to SI and reject wrong units", "[units]") {
   CHECK(parse_quantity("2", Dim::Rate, "1/s", "t") == Approx(2.0));
   // a strain rate written as a bare percentage, a mass as a force: refused, naming the key
   CHECK_THROWS_WITH(parse_quantity("10 %", Dim::Rate, "1/s", "strain_rate"),
-                    Contains("strain_rate") && Contains("dimensionless") && Contains("rate"));
+                    Contains("strain_rate") &&
+                        Contains("'%' is for a dimensionless number, expected a rate (e.g. 1/s)"));
   CHECK_THROWS_WITH(parse_quantity("34 N", Dim::Mass, "kg", "platen_mass"),
-                    Contains("platen_mass") && Contains("force") && Contains("mass"));
+                    Contains("platen_mass") && Contains("'N' is for a force, expected a mass"));
   // a rate written as a length (the displacement a second) is refused, naming the key
   CHECK_THROWS_WITH(parse_quantity("2.5 mm", Dim::Velocity, "mm/s", "shear_rate"),
                     Contains("shear_rate") && Contains("length") && Contains("velocity"));
