@@ -157,8 +157,10 @@ bench: build
 	$(BUILD)/bench/bench_solver_bodies 1
 
 # The README's main job: the small pullout at 25 kPa, from the grid and the clumps to the figures.
+# Its threads are PULL_THREADS' (auto: the cores other work leaves free; two fixed threads on a
+# machine with one core busy took 273 s against auto's 84 s, the same figures).
 demo: build
-	$(MAKE) --no-print-directory pullout STRESSES=25 PULL_THREADS=$(JOBS)
+	$(MAKE) --no-print-directory pullout STRESSES=25
 	$(BUILD)/postproc/postproc roses $(OUT)/pullout/25kPa/run.h5 --contacts aggregate -o $(OUT)/pullout/25kPa -q
 	@echo "demo: out/pullout/grid.png (the grid), out/pullout/25kPa/curve.png (pullout force against"
 	@echo "      clamp displacement), roses, porosity.png (solid fraction by height) and report.csv there,"
