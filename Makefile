@@ -119,6 +119,10 @@ BALLAST_SIZE_paper = examples/07-pullout-ballast/scene.toml --set protocol.lengt
   --set protocol.height=400mm --set protocol.pull_distance=50mm
 BALLAST_GRID_small = --length 210 --width 190 --layers 1 --junction-extra 0
 BALLAST_GRID_paper = --length 480 --width 390
+# The rib-tension and aperture-extension solvers take the cores other work leaves free (results
+# do not depend on the count), as the other pipelines do.
+RIB_THREADS ?= auto
+EXT_THREADS ?= auto
 RIB_SIZE_small = --set run.density_scaling=100
 RIB_SIZE_paper = --set run.density_scaling=1
 
@@ -174,7 +178,7 @@ rib-tension: build
 	@for d in $(DIRECTION); do \
 	  echo "rib-tension: $$d"; mkdir -p $(OUT)/rib-tension/$$d; \
 	  $(BUILD)/solver/solver examples/02-rib-tension/scene.toml -o $(OUT)/rib-tension/$$d/run.h5 -q \
-	    --set grid.g.file=$(OUT)/rib-tension/grid.h5 --set protocol.direction=$$d $(RIB_SIZE_$(SIZE)) --threads $(JOBS) && \
+	    --set grid.g.file=$(OUT)/rib-tension/grid.h5 --set protocol.direction=$$d $(RIB_SIZE_$(SIZE)) --threads $(RIB_THREADS) && \
 	  $(BUILD)/postproc/postproc curves $(OUT)/rib-tension/$$d/run.h5 --x tension.strain --y tension.force_per_rib \
 	    -o $(OUT)/rib-tension/$$d -q && \
 	  $(BUILD)/postproc/postproc report $(OUT)/rib-tension/$$d/run.h5 -o $(OUT)/rib-tension/$$d | grep -E "J2|J5|peak|strain_at" \
@@ -333,7 +337,7 @@ aperture-extension: build
 	$(BUILD)/gridgen/gridgen --preset $(EXT_GRID) --apertures 2x1 -o $(OUT)/aperture-extension/grid.h5 \
 	  --png $(OUT)/aperture-extension/grid.png -q
 	$(BUILD)/solver/solver examples/05-aperture-extension/scene.toml -o $(OUT)/aperture-extension/run.h5 -q \
-	  --set grid.g.file=$(OUT)/aperture-extension/grid.h5 $(EXT_SIZE_$(SIZE)) --threads $(JOBS) \
+	  --set grid.g.file=$(OUT)/aperture-extension/grid.h5 $(EXT_SIZE_$(SIZE)) --threads $(EXT_THREADS) \
 	  --vtk $(OUT)/aperture-extension/vtk
 	$(BUILD)/postproc/postproc curves $(OUT)/aperture-extension/run.h5 --x extension.displacement \
 	  --y extension.force -o $(OUT)/aperture-extension -q
