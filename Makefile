@@ -16,7 +16,7 @@ SUDO := $(shell [ "$$(id -u)" = 0 ] || echo sudo)
 STAMP := $(BUILD)/.deps-ok
 
 .PHONY: deps configure build test demo bench clean rib-tension pullout direct-shear shear-run \
-  aperture-extension triaxial triaxial-run triaxial-strength pullout-ballast pullout-ballast-seeds direct-shear-seeds direct-shear-rate diagnose-demo diagnose-shear-proof \
+  aperture-extension triaxial triaxial-run triaxial-strength pullout-ballast pullout-ballast-seeds pullout-ballast-rate direct-shear-seeds direct-shear-rate diagnose-demo diagnose-shear-proof \
   FORCE
 
 # A pipeline's settings (grid, size, seed, scene keys) in OUT/<test>/settings.txt, rewritten only
@@ -329,6 +329,16 @@ pullout-ballast-seeds: $(foreach s,$(BALLAST_SEEDS),$(OUT)/pullout-ballast-seeds
 # (built first: the packings' makes then find nothing to build and do not race in one build dir)
 $(OUT)/pullout-ballast-seeds/seed%/pullout-ballast/summary.csv: | build
 	@$(MAKE) --no-print-directory pullout-ballast SEED=$* OUT=$(OUT)/pullout-ballast-seeds/seed$*
+
+# The rate check over the same grids and packings: pullout-ballast-seeds at the scene's rate (or
+# BALLAST_RATE) and at BALLAST_HALF_RATE, then rate.csv with the means over the pull and the
+# largest values per grid and packing and on their means
+# (OUT/pullout-ballast-rate/pullout-ballast-seeds/rate.csv). The quasi-static one of
+# docs/validation.md: BALLAST_PMS=1 BALLAST_DENSE=1 BALLAST_SETTLE=25s BALLAST_PULL=6mm.
+BALLAST_HALF_RATE ?= 2.5mm/s
+pullout-ballast-rate: pullout-ballast-seeds
+	@$(MAKE) --no-print-directory pullout-ballast-seeds OUT=$(OUT)/pullout-ballast-rate BALLAST_RATE=$(BALLAST_HALF_RATE)
+	@examples/07-pullout-ballast/rate.sh $(OUT)/pullout-ballast-seeds $(OUT)/pullout-ballast-rate/pullout-ballast-seeds
 
 # Two-aperture extension: one run of a 2 x 1 aperture specimen.
 aperture-extension: build

@@ -1,5 +1,5 @@
 # Shell functions the pipelines' several-packing summaries share (sourced by
-# examples/04-direct-shear/seeds.sh and examples/07-pullout-ballast/seeds.sh).
+# examples/04-direct-shear/seeds.sh and rate.sh, examples/07-pullout-ballast/seeds.sh and rate.sh).
 
 # bin_curve CSV: a curve.csv (x in m, y) binned to 0.25 mm: "x_mm y/1000" per bin, sorted.
 bin_curve() {
@@ -25,4 +25,19 @@ smoothed_peak() {
            if (m[i] > best) { best = m[i]; at = x[i] } }
          for (i = 3; i <= NR - 2; i++) if (m[i] >= f * best) { first = x[i]; break }
          printf "%.6g %.6g %.6g\n", best, at, first }' "$1"
+}
+
+# rate_table SCRIPT TARGET FAST SLOW MARK PROGRAM: a rate check's table (`make TARGET-rate`).
+# FAST and SLOW are two TARGET folders of the same packings at the scene's rate and at half of
+# it; PROGRAM (awk, -F,) reads FAST's seeds.csv then SLOW's and prints rate.csv, written into
+# SLOW only if it holds a line matching MARK (the means over the packings both folders hold).
+rate_table() {
+  for d in "$3" "$4"; do
+    [ -f "$d/seeds.csv" ] || { echo "$1: $d/seeds.csv: missing (run make $2)" >&2; exit 2; }
+  done
+  awk -F, "$6" "$3/seeds.csv" "$4/seeds.csv" > "$4/rate.csv.tmp"
+  grep -q "$5" "$4/rate.csv.tmp" || { rm -f "$4/rate.csv.tmp"; echo "$1: $3 and $4: no packings in common" >&2; exit 2; }
+  mv "$4/rate.csv.tmp" "$4/rate.csv"
+  column -s, -t "$4/rate.csv"
+  echo "${2%-seeds}-rate: wrote $4/rate.csv"
 }

@@ -12,6 +12,8 @@ add_test(NAME "direct-shear-seeds: per-packing peaks, a and mobilisation, the me
   COMMAND sh ${CMAKE_SOURCE_DIR}/tests/scripts/shear_seeds.sh ${CMAKE_SOURCE_DIR})
 add_test(NAME "direct-shear-rate: per-packing and mean peak changes of known tables, a missing table refused"
   COMMAND sh ${CMAKE_SOURCE_DIR}/tests/scripts/shear_rate.sh ${CMAKE_SOURCE_DIR})
+add_test(NAME "pullout-ballast-rate: per-grid-and-packing and mean changes of known tables, a missing table refused"
+  COMMAND sh ${CMAKE_SOURCE_DIR}/tests/scripts/ballast_rate.sh ${CMAKE_SOURCE_DIR})
 # docs/scene.md is generated from the keys' declarations: it must be what the solver prints.
 add_test(NAME "docs/scene.md is the solver's own scene reference (solver --scene-markdown > docs/scene.md)"
   COMMAND sh -c "$<TARGET_FILE:solver> --scene-markdown | diff -u '${CMAKE_SOURCE_DIR}/docs/scene.md' -")

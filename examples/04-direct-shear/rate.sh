@@ -6,11 +6,8 @@
 # packings. At the small size one realisation's peak scatters as much as the packings' do
 # (docs/validation.md), so the check is read on the means.
 set -e
-fast=$1; slow=$2
-for d in "$fast" "$slow"; do
-  [ -f "$d/seeds.csv" ] || { echo "rate.sh: $d/seeds.csv: missing (run make direct-shear-seeds)" >&2; exit 2; }
-done
-awk -F, '
+. "$(dirname "$0")/../curves.sh"
+rate_table rate.sh direct-shear-seeds "$1" "$2" '^mean of' '
   FNR == 1 || $1 ~ /^mean/ { next }
   NR == FNR { ts[$1] = $2; tg[$1] = $4; order[++n] = $1; next }
   $1 in ts { ss[$1] = $2; sg[$1] = $4 }
@@ -20,9 +17,4 @@ awk -F, '
       if (!(k in ss)) continue
       m++; a += ts[k]; b += ss[k]; c += tg[k]; d += sg[k]
       printf "%s,%.0f,%.0f,%+.1f,%.0f,%.0f,%+.1f\n", k, ts[k], ss[k], 100 * (ss[k] / ts[k] - 1), tg[k], sg[k], 100 * (sg[k] / tg[k] - 1) }
-    if (m) printf "mean of %d,%.0f,%.0f,%+.1f,%.0f,%.0f,%+.1f\n", m, a / m, b / m, 100 * (b / a - 1), c / m, d / m, 100 * (d / c - 1) }' \
-  "$fast/seeds.csv" "$slow/seeds.csv" > "$slow/rate.csv.tmp"
-grep -q '^mean of' "$slow/rate.csv.tmp" || { rm -f "$slow/rate.csv.tmp"; echo "rate.sh: $fast and $slow: no common packings" >&2; exit 2; }
-mv "$slow/rate.csv.tmp" "$slow/rate.csv"
-column -s, -t "$slow/rate.csv"
-echo "direct-shear-rate: wrote $slow/rate.csv"
+    if (m) printf "mean of %d,%.0f,%.0f,%+.1f,%.0f,%.0f,%+.1f\n", m, a / m, b / m, 100 * (b / a - 1), c / m, d / m, 100 * (d / c - 1) }'

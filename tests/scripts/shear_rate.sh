@@ -7,21 +7,15 @@
 # nothing written.
 set -e
 src=$1
-work=$(mktemp -d); trap 'rm -rf "$work"' EXIT
-mkdir -p "$work/f" "$work/s"
+name=shear_rate
+. "$src/tests/scripts/rate_common.sh"
 h="packing,tau_soil [Pa],s_soil [mm],tau_grid [Pa],s_grid [mm],a [-],peak_delay [mm]"
 printf '%s\n1,40000,8,50000,12,1.25,4\n2,44000,8,60000,12,1.36,4\nmean of 2,1,1,1,1,1,1\nmean curves,1,1,1,1,1,1\n' "$h" > "$work/f/seeds.csv"
 printf '%s\n1,42000,8,45000,12,1.07,4\n2,44000,8,55000,12,1.25,4\n3,99000,8,99000,12,1,4\nmean of 3,1,1,1,1,1,1\n' "$h" > "$work/s/seeds.csv"
 sh "$src/examples/04-direct-shear/rate.sh" "$work/f" "$work/s" > /dev/null
-csv=$work/s/rate.csv
-fail() { echo "shear_rate: $1"; cat "$csv" 2>/dev/null; exit 1; }
 [ "$(sed -n 2p "$csv")" = "1,40000,42000,+5.0,50000,45000,-10.0" ] || fail "packing 1"
 [ "$(sed -n 3p "$csv")" = "2,44000,44000,+0.0,60000,55000,-8.3" ] || fail "packing 2"
 [ "$(sed -n 4p "$csv")" = "mean of 2,42000,43000,+2.4,55000,50000,-9.1" ] || fail "means"
 [ "$(wc -l < "$csv")" -eq 4 ] || fail "packing 3 compared"
-rm "$work/f/seeds.csv" "$csv"
-if msg=$(sh "$src/examples/04-direct-shear/rate.sh" "$work/f" "$work/s" 2>&1 >/dev/null); then fail "a missing seeds.csv passed"; fi
-[ ! -e "$csv" ] && [ ! -e "$csv.tmp" ] || fail "a rate.csv was written"
-echo "$msg" | grep -q "f/seeds.csv: missing" || fail "message: $msg"
-[ "$(echo "$msg" | wc -l)" -eq 1 ] || fail "more than one line: $msg"
+refuses_missing "$src/examples/04-direct-shear/rate.sh"
 echo "shear_rate: ok"
