@@ -6,20 +6,42 @@
 
 #include <algorithm>
 #include <cstdio>
+#include <set>
 #include <sstream>
 
 namespace interlock::solver {
 namespace {
 
-// The lines of `p.to_toml()` prefixed with `prefix`, leaving out the keys in `skip`.
-std::string lines(const std::string& prefix, const ParamSet& p, const std::vector<std::string>& skip = {}) {
+// The keys of an identity's lines (what comes before " = ").
+std::set<std::string> line_keys(const std::string& identity) {
+  std::istringstream in(identity);
+  std::set<std::string> keys;
+  for (std::string l; std::getline(in, l);)
+    keys.insert(l.substr(0, l.find(" = ")));
+  return keys;
+}
+
+// Whether a line keyed `name` for the parameter `key` of `p` is left out as one that a state of
+// an earlier build cannot hold: not among `known` (that state's line keys; none when null), and
+// left at its default in this scene.
+bool unknown_default(const std::set<std::string>* known, const std::string& name, const ParamSet& p,
+                     const std::string& key) {
+  return known && known->count(name) == 0 && !p.is_set(key);
+}
+
+// The lines of `p.to_toml()` prefixed with `prefix`, leaving out the keys in `skip` and those
+// `unknown_default` leaves out.
+std::string lines(const std::string& prefix, const ParamSet& p, const std::vector<std::string>& skip = {},
+                  const std::set<std::string>* known = nullptr) {
   std::istringstream in(p.to_toml());
   std::string out;
   for (std::string l; std::getline(in, l);) {
     const auto q = l.find('"', 1);
     const std::string key = q == std::string::npos ? l : l.substr(1, q - 1);
-    if (std::find(skip.begin(), skip.end(), key) == skip.end())
-      out += prefix + l + "\n";
+    const std::string line = prefix + l;
+    if (std::find(skip.begin(), skip.end(), key) == skip.end() &&
+        !unknown_default(known, line.substr(0, line.find(" = ")), p, key))
+      out += line + "\n";
   }
   return out;
 }
@@ -75,21 +97,24 @@ std::string without(const std::string& identity, const std::vector<std::string>&
 
 } // namespace
 
-std::string preparation_identity(const Setup& st, const Scene& sc, int saved_after) {
+std::string preparation_identity(const Setup& st, const Scene& sc, int saved_after,
+                                 const std::set<std::string>* known) {
   std::string id = "saved after stage = " + std::to_string(saved_after + 1) + "\n";
   id += "protocol = " + sc.protocol + "\n";
   if (!sc.protocol.empty())
-    id += lines("protocol.", sc.protocol_params, free_keys(st, sc, saved_after));
+    id += lines("protocol.", sc.protocol_params, free_keys(st, sc, saved_after), known);
   id += lines("run.", sc.run,
               {"duration", "threads", "frame_interval", "series_interval", "checkpoint_interval", "save_state",
-               "save_state_after", "start_from"});
+               "save_state_after", "start_from"},
+              known);
   for (const auto& s : sc.sections)
     if (s.kind != "contact")
-      id += lines(s.kind + "." + s.name + ".", s.params);
+      id += lines(s.kind + "." + s.name + ".", s.params, {}, known);
   for (const auto& r : effects())
     if (r.on_grid)
       for (const auto& q : r.params)
-        id += "effects." + std::string(q.key) + " = " + sc.effects.value_text(q.key) + "\n";
+        if (!unknown_default(known, "effects." + std::string(q.key), sc.effects, q.key))
+          id += "effects." + std::string(q.key) + " = " + sc.effects.value_text(q.key) + "\n";
   std::string walls;
   for (const auto& w : st.engine.walls)
     walls += " " + w.name;
@@ -127,10 +152,14 @@ void start_from_state(Setup& st, const Scene& sc, RunProgress& rp) {
   int after = -1;
   if (std::sscanf(stored.c_str(), "saved after stage = %d", &after) != 1)
     fail(path, "a prepared state without its stage line: not written by this build");
-  // A state saved by a build that let fewer keys differ holds lines of keys free here: they may differ.
+  // A state saved by a build that let fewer keys differ holds lines of keys free here: they may
+  // differ. One saved by a build that did not know some keys lacks their lines: it is this
+  // scene's when those keys are left at their defaults here.
   const std::string identity = preparation_identity(st, sc, after - 1);
-  load_state(path, st.engine, saved,
-             without(stored, free_keys(st, sc, after - 1), after + 1) == identity ? stored : identity);
+  const std::set<std::string> known = line_keys(stored);
+  const std::string ours = without(stored, free_keys(st, sc, after - 1), after + 1);
+  const bool agree = ours == identity || ours == preparation_identity(st, sc, after - 1, &known);
+  load_state(path, st.engine, saved, agree ? stored : identity);
   if (saved.stage >= static_cast<int>(st.stages.size()))
     fail(path, "a state after the last stage: nothing left to run");
   // Continuing with the state's own laws is the uninterrupted run, bit for bit; other laws keep

@@ -5,8 +5,13 @@
 #include "protocol_helpers.hpp"
 #include "run_helpers.hpp"
 
+#include "interlock/core/hash.hpp"
+
 #include <catch2/catch.hpp>
 #include <cmath>
+#include <cstring>
+#include <fstream>
+#include <sstream>
 
 namespace fs = std::filesystem;
 using Catch::Matchers::Contains;
@@ -23,6 +28,27 @@ std::string save(const std::string& file, const std::string& stage) {
   return "--set run.save_state=" + path(file) + " --set run.save_state_after=" + stage;
 }
 std::string from(const std::string& file) { return "--set run.start_from=" + path(file); }
+
+// The state `in` as a build that did not know one key would have written it: into `out`, its
+// identity without the line starting `line` (checkpoint.cpp's header: magic, version, the
+// identity's hash and text, each text a 64-bit length and its bytes). Returns the lines dropped.
+int drop_identity_line(const std::string& in, const std::string& out, const std::string& line) {
+  std::ifstream f(in, std::ios::binary);
+  const std::string bytes((std::istreambuf_iterator<char>(f)), std::istreambuf_iterator<char>());
+  constexpr size_t at_hash = 8 + 4, at_text = at_hash + 8 + 8;
+  std::uint64_t n = 0;
+  std::memcpy(&n, bytes.data() + at_hash + 8, 8);
+  std::istringstream text(bytes.substr(at_text, n));
+  std::string kept;
+  int dropped = 0;
+  for (std::string l; std::getline(text, l);)
+    l.rfind(line, 0) == 0 ? void(++dropped) : void(kept += l + "\n");
+  const std::uint64_t h = interlock::fnv1a(kept), m = kept.size();
+  std::string head = bytes.substr(0, at_hash);
+  head.append(reinterpret_cast<const char*>(&h), 8).append(reinterpret_cast<const char*>(&m), 8);
+  std::ofstream(out, std::ios::binary) << head << kept << bytes.substr(at_text + n);
+  return dropped;
+}
 } // namespace
 
 TEST_CASE("prepared state: sheared from the saved specimen, the run ends bit for bit where the uninterrupted one does", "[verification][protocol][state]") {
@@ -102,4 +128,27 @@ TEST_CASE("prepared state: bad keys and files end in one line naming them, with 
   CHECK_THAT(r.err, Contains("junk.state"));
   CHECK_FALSE(fs::exists(path("state_err.h5")));
   CHECK_FALSE(fs::exists(path("x.state")));
+}
+
+TEST_CASE("prepared state: one saved by a build that did not know a key is accepted while the key keeps its default", "[verification][protocol][state]") {
+  Run r = run("state_known.h5", save("known.state", "walls.removed"));
+  INFO(r.err);
+  REQUIRE(r.code == 0);
+  REQUIRE(drop_identity_line(path("known.state"), path("older.state"), "protocol.\"grow_time\" = ") == 1);
+  r = run("state_new.h5", from("known.state"));
+  INFO(r.err);
+  REQUIRE(r.code == 0);
+  r = run("state_older.h5", from("older.state"));
+  INFO(r.err);
+  REQUIRE(r.code == 0); // the same specimen, sheared the same: bit for bit
+  CHECK(last_positions(path("state_older.h5")) == last_positions(path("state_new.h5")));
+  // Set here, the key the state does not know is refused, named; nothing written.
+  r = run("state_older_set.h5", from("older.state") + " --set protocol.grow_time=0.1s");
+  CHECK(r.code != 0);
+  CHECK_THAT(r.err, Contains("grow_time") && Contains("prepared by a different scene"));
+  CHECK_FALSE(fs::exists(path("state_older_set.h5")));
+  // Any other difference is refused still (the line dropped does not open the rest).
+  r = run("state_older_bad.h5", from("older.state") + " --set protocol.dry_density=1200");
+  CHECK(r.code != 0);
+  CHECK_THAT(r.err, Contains("dry_density"));
 }

@@ -11,6 +11,7 @@
 #include "interlock/solver/scene.hpp"
 #include "interlock/solver/setup.hpp"
 
+#include <set>
 #include <string>
 
 namespace interlock::solver {
@@ -18,8 +19,12 @@ namespace interlock::solver {
 // One "key = value" line per thing the later run must share: protocol and its preparation keys,
 // the run's physics keys, materials, bodies and their files, bond effects, the walls and the
 // stages' names, and the stage the state was saved after (`saved_after`, an index); the
-// protocol's loading keys too when that is at or past the stage they act from.
-std::string preparation_identity(const Setup& st, const Scene& sc, int saved_after);
+// protocol's loading keys too when that is at or past the stage they act from. With `known`
+// (the line keys of a stored identity, before " = "), the lines of keys not among them that this
+// scene leaves at their defaults are left out: a state saved by a build that did not know a key
+// is accepted while the key keeps its default.
+std::string preparation_identity(const Setup& st, const Scene& sc, int saved_after,
+                                 const std::set<std::string>* known = nullptr);
 
 // The stage index after which `[run] save_state_after` saves (-1: none); throws naming the key
 // and the known stages when it names none of them.
