@@ -200,7 +200,7 @@ template <class Check> void load(const std::string& path, Engine& e, RunProgress
   check(h, identity);
   particles(i, e.p);
   neighbors(i, e.nl);
-  e.nl.reach.clear(); // derived from the list: filled again by the next pair loop
+  e.nl.forget_derived(); // filled again by the next pair loop
   std::uint64_t n = 0;
   i.pod(n);
   e.walls.resize(n);

@@ -243,7 +243,7 @@ void NeighborList::build(const Particles& p, const std::function<bool(int, int)>
     for (int t = omp_get_thread_num(); t < nt; t += omp_get_num_threads())
       place_rows(t);
   }
-  reach.clear();
+  forget_derived();
   pos0_ = p.pos;
   old_id_ = p.id;
   ++builds;

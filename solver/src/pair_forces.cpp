@@ -73,19 +73,18 @@ void batch_law(PairBatch& b, double dt) {
   }
 }
 
-// The batch's pairs' states into its arrays: the kinematics four pairs at a time where the
-// machine has AVX2 (the padded vectors turned into columns; the same subtractions as the
-// one-pair code, so the same numbers), then the material's parameters.
+// The batch's pairs' states into its arrays (the separation and radii are there already: the
+// scan that found the pair wrote them): the velocities, spins and histories four pairs at a time
+// where the machine has AVX2 (the padded vectors turned into columns; the same subtractions as
+// the one-pair code, so the same numbers), then the material's parameters.
 void gather(const Particles& P, const NeighborList& nl, const ContactTable& t, PairBatch& b) {
   int q0 = 0;
 #if defined(__AVX2__)
   alignas(32) double spare[4];
   for (; q0 + 4 <= b.n; q0 += 4) {
-    __m256d d[4], dv[4], wi[4], wj[4], h[4];
+    __m256d dv[4], wi[4], wj[4], h[4];
     for (int u = 0; u < 4; ++u) {
       const int i = b.i[q0 + u], k = b.k[q0 + u], j = nl.j[k];
-      const __m256d pj = load(P.pos[j]);
-      d[u] = _mm256_blend_pd(_mm256_sub_pd(pj, load(P.pos[i])), pj, 0x8); // dx dy dz rj
       dv[u] = _mm256_sub_pd(load(P.vel[j]), load(P.vel[i]));
       wi[u] = load(P.omega[i]);
       wj[u] = load(P.omega[j]);
@@ -94,20 +93,14 @@ void gather(const Particles& P, const NeighborList& nl, const ContactTable& t, P
       __builtin_prefetch(&P.torque[j], 1);
       h[u] = load(nl.fs[k]);
     }
-    columns(d[0], d[1], d[2], d[3], b.dx + q0, b.dy + q0, b.dz + q0, b.rj + q0);
     columns(dv[0], dv[1], dv[2], dv[3], b.dvx + q0, b.dvy + q0, b.dvz + q0, spare);
     columns(wi[0], wi[1], wi[2], wi[3], b.wix + q0, b.wiy + q0, b.wiz + q0, spare);
     columns(wj[0], wj[1], wj[2], wj[3], b.wjx + q0, b.wjy + q0, b.wjz + q0, spare);
     columns(h[0], h[1], h[2], h[3], b.fsx + q0, b.fsy + q0, b.fsz + q0, spare);
-    for (int u = 0; u < 4; ++u)
-      b.ri[q0 + u] = P.pos[b.i[q0 + u]].w;
   }
 #endif
   for (int q = q0; q < b.n; ++q) {
     const int i = b.i[q], k = b.k[q], j = nl.j[k];
-    const V4 &pi = P.pos[i], &pj = P.pos[j];
-    b.dx[q] = pj.x - pi.x, b.dy[q] = pj.y - pi.y, b.dz[q] = pj.z - pi.z;
-    b.ri[q] = pi.w, b.rj[q] = pj.w;
     const V4 &vi = P.vel[i], &vj = P.vel[j];
     b.dvx[q] = vj.x - vi.x, b.dvy[q] = vj.y - vi.y, b.dvz[q] = vj.z - vi.z;
     const V4 &wi = P.omega[i], &wj = P.omega[j];
@@ -216,7 +209,8 @@ void scatter_partner(Particles& P, const NeighborList& nl, PairBatch& b, double 
   b.n = 0;
 }
 
-// Rows [lo, hi): touching pairs into batches; pairs apart lose their history. Branch-free
+// Rows [lo, hi): touching pairs into batches; pairs apart lose their history. One loop over the
+// rows' entries (each entry's row from nl.row, so no branch at each row's end) and branch-free
 // (whether a pair touches is a coin toss for the predictor): indices are written, then counted.
 // Partners from `own_end` on get no loads here. Before row `wait_row` the histories may be being
 // read by other threads' boundary passes: wait until `ready` says they are done.
@@ -231,25 +225,22 @@ void rows(Particles& P, NeighborList& nl, const ContactTable& t, double dt, int 
     c = 0;
   };
   std::int32_t apart[kBatch];
-  for (int i = lo; i < hi; ++i) {
-    if (i == wait_row)
-      ready();
-    const V4 pi = P.pos[i];
-    const int k0 = nl.start[i], k1 = nl.start[i + 1];
-    for (int k = k0; k < k1;) {
+  auto scan = [&](int k, int k1) {
+    while (k < k1) {
       // At most kBatch entries at a time, so neither list can overflow.
       const int kend = std::min(k1, k + (kBatch - c));
       int a = 0;
       for (; k < kend; ++k) {
-        const int j = nl.j[k];
-        const V4& pj = P.pos[j];
+        const int i = nl.row[k], j = nl.j[k];
+        const V4 &pi = P.pos[i], &pj = P.pos[j];
         // What the gather will read, on its way while the batch fills.
         __builtin_prefetch(&P.vel[j]);
         __builtin_prefetch(&P.omega[j]);
         const double dx = pj.x - pi.x, dy = pj.y - pi.y, dz = pj.z - pi.z, rs = pi.w + pj.w;
         const bool touch = dx * dx + dy * dy + dz * dz < rs * rs;
-        b.i[c] = i;
+        b.i[c] = i; // written whether or not the pair touches; kept only if it does
         b.k[c] = k;
+        b.dx[c] = dx, b.dy[c] = dy, b.dz[c] = dz, b.ri[c] = pi.w, b.rj[c] = pj.w;
         c += touch;
         apart[a] = k;
         a += !touch & (nl.fs[k].w != 0);
@@ -261,6 +252,13 @@ void rows(Particles& P, NeighborList& nl, const ContactTable& t, double dt, int 
       if (c == kBatch)
         flush();
     }
+  };
+  if (lo <= wait_row && wait_row < hi) {
+    scan(nl.start[lo], nl.start[wait_row]);
+    ready();
+    scan(nl.start[wait_row], nl.start[hi]);
+  } else {
+    scan(nl.start[lo], nl.start[hi]);
   }
   if (c > 0)
     flush();
@@ -293,6 +291,7 @@ void boundary(Particles& P, const NeighborList& nl, const ContactTable& t, doubl
       if (dx * dx + dy * dy + dz * dz < rs * rs) {
         b.i[c] = i;
         b.k[c] = k;
+        b.dx[c] = dx, b.dy[c] = dy, b.dz[c] = dz, b.ri[c] = pi.w, b.rj[c] = pj.w;
         if (++c == kBatch)
           flush();
       }
@@ -300,6 +299,26 @@ void boundary(Particles& P, const NeighborList& nl, const ContactTable& t, doubl
   }
   if (c > 0)
     flush();
+}
+
+// The list's derived arrays, made once a build: row[k], the row of entry k (the scan's), and
+// reach[i], the last partner of rows 0..i (the rows from the first whose reach gets into a block
+// are those the block's boundary pass reads).
+void derive(NeighborList& nl, int n) {
+  if (nl.row.size() != nl.j.size()) {
+    nl.row.resize(nl.j.size());
+    for (int i = 0; i < n; ++i)
+      std::fill(nl.row.begin() + nl.start[i], nl.row.begin() + nl.start[i + 1], i);
+  }
+  if (nl.reach.size() != static_cast<size_t>(n)) {
+    nl.reach.resize(n);
+    std::int32_t m = -1;
+    for (int i = 0; i < n; ++i) {
+      if (nl.start[i + 1] > nl.start[i])
+        m = std::max(m, nl.j[nl.start[i + 1] - 1]);
+      nl.reach[i] = m;
+    }
+  }
 }
 
 // Each thread's batch scratch (25 KB), kept between steps.
@@ -312,18 +331,7 @@ PairBatch& thread_batch() {
 
 PairTeam::PairTeam(Particles& P, NeighborList& nl, const ContactTable& t, double dt, const ThreadRanges& r)
     : P_(P), nl_(nl), t_(t), dt_(dt), cut_(r.cut), rows_done_(r.cut.size() - 1) {
-  const int n = static_cast<int>(P.size());
-  // reach[i]: the last partner of rows 0..i; the rows from the first whose reach gets into a
-  // block are those the block's boundary pass reads.
-  if (nl.reach.size() != static_cast<size_t>(n)) {
-    nl.reach.resize(n);
-    std::int32_t m = -1;
-    for (int i = 0; i < n; ++i) {
-      if (nl.start[i + 1] > nl.start[i])
-        m = std::max(m, nl.j[nl.start[i + 1] - 1]);
-      nl.reach[i] = m;
-    }
-  }
+  derive(nl, static_cast<int>(P.size()));
 }
 
 int PairTeam::first_reaching(int c) const {
@@ -376,6 +384,7 @@ void pair_forces(Particles& P, NeighborList& nl, const ContactTable& t, double d
     return;
   const int threads = r.size() == n ? r.threads() : 1;
   if (threads == 1) { // small scenes take many cheap steps: no team, no allocation
+    derive(nl, n);
     std::fill(P.force.begin(), P.force.end(), V4{});
     std::fill(P.torque.begin(), P.torque.end(), V4{});
     rows(P, nl, t, dt, 0, n, n, thread_batch());

@@ -16,6 +16,7 @@ public:
   std::vector<std::int32_t> j;     // partner of entry k (> i)
   std::vector<V4> fs;              // shear force on j at entry k (w: 1 while in contact)
   std::vector<V4> mr;              // rolling moment on j at entry k (rolling resistance)
+  std::vector<std::int32_t> row;   // row of entry k (derived, filled by the pair loop)
   std::vector<std::int32_t> reach; // last partner of rows 0..i (derived, filled by the pair loop)
   double skin = 1e-3;
   int builds = 0;
@@ -32,6 +33,11 @@ public:
   void build(const Particles& p, const std::function<bool(int, int)>& excluded, int threads = 1,
              const ThreadRanges* ranges = nullptr);
   size_t entries() const { return j.size(); }
+  // The derived arrays (row, reach) made again by the next pair loop: after the list changed.
+  void forget_derived() {
+    row.clear();
+    reach.clear();
+  }
 
   // Positions and ids at the last build (entries refer to those indices); kept for checkpoints.
   std::vector<V4> pos0_;
