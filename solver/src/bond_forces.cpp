@@ -41,7 +41,6 @@ void gather(const Particles& P, const BondBlock& c, const contact::BondRows& L, 
 #if defined(__AVX2__)
   // Four bonds at a time: the padded vectors turned into columns (the same subtractions as the
   // one-bond code below, so the same numbers).
-  alignas(32) double spare[4];
   for (; q0 + 4 <= c.n; q0 += 4) {
     __m256d d[4], va[4], vb[4], wa[4], wb[4];
     for (int u = 0; u < 4; ++u) {
@@ -53,10 +52,10 @@ void gather(const Particles& P, const BondBlock& c, const contact::BondRows& L, 
       b.im[q0 + u] = P.inv_mass_c[i] + P.inv_mass_c[j];
     }
     columns(d[0], d[1], d[2], d[3], b.dx + q0, b.dy + q0, b.dz + q0, b.rb + q0);
-    columns(va[0], va[1], va[2], va[3], b.vax + q0, b.vay + q0, b.vaz + q0, spare);
-    columns(vb[0], vb[1], vb[2], vb[3], b.vbx + q0, b.vby + q0, b.vbz + q0, spare);
-    columns(wa[0], wa[1], wa[2], wa[3], b.wax + q0, b.way + q0, b.waz + q0, spare);
-    columns(wb[0], wb[1], wb[2], wb[3], b.wbx + q0, b.wby + q0, b.wbz + q0, spare);
+    columns(va[0], va[1], va[2], va[3], b.vax + q0, b.vay + q0, b.vaz + q0);
+    columns(vb[0], vb[1], vb[2], vb[3], b.vbx + q0, b.vby + q0, b.vbz + q0);
+    columns(wa[0], wa[1], wa[2], wa[3], b.wax + q0, b.way + q0, b.waz + q0);
+    columns(wb[0], wb[1], wb[2], wb[3], b.wbx + q0, b.wby + q0, b.wbz + q0);
   }
 #endif
   for (int q = q0; q < c.n; ++q) {

@@ -25,8 +25,14 @@ constexpr int kBatch = 64;
 // One batch of touching pairs as arrays: inputs, then outputs.
 struct PairBatch {
   int n = 0;
-  std::int32_t i[kBatch], k[kBatch];
+  struct alignas(16) Pair {
+    std::int32_t i, j, k, pad; // the spheres and the list entry
+  } ij[kBatch];
+  // One parameter set for the whole batch (one material), else one a pair in prm and the
+  // parameter arrays below.
+  const contact::LinearParams* uniform = nullptr;
   const contact::LinearParams* prm[kBatch];
+  alignas(64) V4 sep[kBatch]; // the scan's: separation (j's centre minus i's) and ri
   alignas(64) double dx[kBatch], dy[kBatch], dz[kBatch], ri[kBatch], rj[kBatch];
   alignas(64) double dvx[kBatch], dvy[kBatch], dvz[kBatch];
   alignas(64) double wix[kBatch], wiy[kBatch], wiz[kBatch], wjx[kBatch], wjy[kBatch], wjz[kBatch];
@@ -38,10 +44,28 @@ struct PairBatch {
 
 // The linear contact over the batch (PHYSICS.md "Linear contact"): normal spring and dashpot,
 // tangential spring with Coulomb slip; loads on j (force f, torque tj) and i (-f, ti).
+// kParams: the pair's parameters from the batch's arrays (kPerPair) or from the one set of the
+// batch, its stiffness given (kDirect) or from the radii (kDeformability).
+enum LawParams { kPerPair, kDirect, kDeformability };
+template <LawParams kParams>
 void batch_law(PairBatch& b, double dt) {
   const int n = b.n;
+  const contact::LinearParams u = kParams == kPerPair ? contact::LinearParams{} : *b.uniform;
+  const double ukn = u.kn, uks = u.ks, emod = u.emod, kappa = u.kappa, ugn = u.gamma_n, umu = u.mu;
 #pragma omp simd
   for (int q = 0; q < n; ++q) {
+    double kn, ks, gn = ugn, mu = umu;
+    if constexpr (kParams == kPerPair) {
+      kn = b.kn[q], ks = b.ks[q], gn = b.gn[q], mu = b.mu[q];
+    } else if constexpr (kParams == kDirect) {
+      kn = ukn, ks = uks;
+    } else {
+      const double ri = b.ri[q], rj = b.rj[q];
+      const auto s = contact::deformability_stiffness(emod, kappa, ri < rj ? ri : rj, ri + rj);
+      kn = s.kn, ks = s.ks;
+    }
+    if constexpr (kParams != kPerPair)
+      b.kn[q] = kn; // the rolling moment's
     const double r2 = b.dx[q] * b.dx[q] + b.dy[q] * b.dy[q] + b.dz[q] * b.dz[q];
     const double dist = std::sqrt(r2), inv = 1.0 / dist;
     const double nx = b.dx[q] * inv, ny = b.dy[q] * inv, nz = b.dz[q] * inv;
@@ -57,12 +81,12 @@ void batch_law(PairBatch& b, double dt) {
     const double vn = vx * nx + vy * ny + vz * nz;
     const double im = b.im[q];
     const double meff = (im != 0 ? 1.0 : 0.0) / (im + (im == 0 ? 1.0 : 0.0));
-    const double fn = contact::normal_force(b.kn[q], b.gn[q], ov, vn, meff);
+    const double fn = contact::normal_force(kn, gn, ov, vn, meff);
     const double spin = 0.5 * ((b.wix[q] + b.wjx[q]) * nx + (b.wiy[q] + b.wjy[q]) * ny +
                                (b.wiz[q] + b.wjz[q]) * nz);
     double sx = b.fsx[q], sy = b.fsy[q], sz = b.fsz[q];
     contact::tangential_update(nx, ny, nz, vx - vn * nx, vy - vn * ny, vz - vn * nz, spin * dt,
-                               b.ks[q] * dt, b.mu[q] * std::max(fn, 0.0), sx, sy, sz);
+                               ks * dt, mu * std::max(fn, 0.0), sx, sy, sz);
     b.fsx[q] = sx, b.fsy[q] = sy, b.fsz[q] = sz;
     b.fx[q] = fn * nx + sx, b.fy[q] = fn * ny + sy, b.fz[q] = fn * nz + sz;
     b.nx[q] = nx, b.ny[q] = ny, b.nz[q] = nz, b.fn[q] = fn;
@@ -73,6 +97,15 @@ void batch_law(PairBatch& b, double dt) {
   }
 }
 
+void law(PairBatch& b, double dt) {
+  if (!b.uniform)
+    batch_law<kPerPair>(b, dt);
+  else if (b.uniform->deformability)
+    batch_law<kDeformability>(b, dt);
+  else
+    batch_law<kDirect>(b, dt);
+}
+
 // The batch's pairs' states into its arrays (the separation and radii are there already: the
 // scan that found the pair wrote them): the velocities, spins and histories four pairs at a time
 // where the machine has AVX2 (the padded vectors turned into columns; the same subtractions as
@@ -80,11 +113,12 @@ void batch_law(PairBatch& b, double dt) {
 void gather(const Particles& P, const NeighborList& nl, const ContactTable& t, PairBatch& b) {
   int q0 = 0;
 #if defined(__AVX2__)
-  alignas(32) double spare[4];
   for (; q0 + 4 <= b.n; q0 += 4) {
     __m256d dv[4], wi[4], wj[4], h[4];
+    columns(load(b.sep[q0]), load(b.sep[q0 + 1]), load(b.sep[q0 + 2]), load(b.sep[q0 + 3]),
+            b.dx + q0, b.dy + q0, b.dz + q0, b.ri + q0);
     for (int u = 0; u < 4; ++u) {
-      const int i = b.i[q0 + u], k = b.k[q0 + u], j = nl.j[k];
+      const auto [i, j, k, pad] = b.ij[q0 + u];
       dv[u] = _mm256_sub_pd(load(P.vel[j]), load(P.vel[i]));
       wi[u] = load(P.omega[i]);
       wj[u] = load(P.omega[j]);
@@ -92,15 +126,18 @@ void gather(const Particles& P, const NeighborList& nl, const ContactTable& t, P
       __builtin_prefetch(&P.force[j], 1);
       __builtin_prefetch(&P.torque[j], 1);
       h[u] = load(nl.fs[k]);
+      b.im[q0 + u] = P.inv_mass_c[i] + P.inv_mass_c[j];
     }
-    columns(dv[0], dv[1], dv[2], dv[3], b.dvx + q0, b.dvy + q0, b.dvz + q0, spare);
-    columns(wi[0], wi[1], wi[2], wi[3], b.wix + q0, b.wiy + q0, b.wiz + q0, spare);
-    columns(wj[0], wj[1], wj[2], wj[3], b.wjx + q0, b.wjy + q0, b.wjz + q0, spare);
-    columns(h[0], h[1], h[2], h[3], b.fsx + q0, b.fsy + q0, b.fsz + q0, spare);
+    columns(dv[0], dv[1], dv[2], dv[3], b.dvx + q0, b.dvy + q0, b.dvz + q0);
+    columns(wi[0], wi[1], wi[2], wi[3], b.wix + q0, b.wiy + q0, b.wiz + q0);
+    columns(wj[0], wj[1], wj[2], wj[3], b.wjx + q0, b.wjy + q0, b.wjz + q0);
+    columns(h[0], h[1], h[2], h[3], b.fsx + q0, b.fsy + q0, b.fsz + q0);
   }
 #endif
   for (int q = q0; q < b.n; ++q) {
-    const int i = b.i[q], k = b.k[q], j = nl.j[k];
+    const auto [i, j, k, pad] = b.ij[q];
+    const V4& d = b.sep[q];
+    b.dx[q] = d.x, b.dy[q] = d.y, b.dz[q] = d.z, b.ri[q] = d.w;
     const V4 &vi = P.vel[i], &vj = P.vel[j];
     b.dvx[q] = vj.x - vi.x, b.dvy[q] = vj.y - vi.y, b.dvz[q] = vj.z - vi.z;
     const V4 &wi = P.omega[i], &wj = P.omega[j];
@@ -108,12 +145,14 @@ void gather(const Particles& P, const NeighborList& nl, const ContactTable& t, P
     b.wjx[q] = wj.x, b.wjy[q] = wj.y, b.wjz[q] = wj.z;
     const V4& h = nl.fs[k];
     b.fsx[q] = h.x, b.fsy[q] = h.y, b.fsz[q] = h.z;
-  }
-  const bool one = t.n == 1; // one material: one parameter set
-  for (int q = 0; q < b.n; ++q) {
-    const int i = b.i[q], j = nl.j[b.k[q]];
     b.im[q] = P.inv_mass_c[i] + P.inv_mass_c[j];
-    b.prm[q] = one ? &t.p[0] : &t.get(P.material[i], P.material[j]);
+  }
+  b.uniform = t.n == 1 ? &t.p[0] : nullptr; // one material: one parameter set, in the law
+  if (b.uniform)
+    return;
+  for (int q = 0; q < b.n; ++q) {
+    const int i = b.ij[q].i, j = b.ij[q].j;
+    b.prm[q] = &t.get(P.material[i], P.material[j]);
     const auto& prm = *b.prm[q];
     const auto s = contact::stiffness(prm, std::min(b.ri[q], b.rj[q]), b.ri[q] + b.rj[q]);
     b.kn[q] = s.kn, b.ks[q] = s.ks, b.gn[q] = prm.gamma_n, b.mu[q] = prm.mu;
@@ -123,24 +162,28 @@ void gather(const Particles& P, const NeighborList& nl, const ContactTable& t, P
 // A pair's loads into the state: i's always, j's if below `own_end` (the thread's block; a
 // partner beyond it is loaded by its own block's thread). With AVX2 as whole vectors (the loads'
 // w are 0, so the state's w stay as they are).
-inline void put(Particles& P, int i, int j, const V4& f, const V4& ti, const V4& tj, int own_end) {
 #if defined(__AVX2__)
-  const __m256d fv = load(f);
-  _mm256_store_pd(&P.force[i].x, _mm256_sub_pd(load(P.force[i]), fv));
-  _mm256_store_pd(&P.torque[i].x, _mm256_add_pd(load(P.torque[i]), load(ti)));
+inline void put(Particles& P, int i, int j, __m256d f, __m256d ti, __m256d tj, int own_end) {
+  _mm256_store_pd(&P.force[i].x, _mm256_sub_pd(load(P.force[i]), f));
+  _mm256_store_pd(&P.torque[i].x, _mm256_add_pd(load(P.torque[i]), ti));
   if (j < own_end) {
-    _mm256_store_pd(&P.force[j].x, _mm256_add_pd(load(P.force[j]), fv));
-    _mm256_store_pd(&P.torque[j].x, _mm256_add_pd(load(P.torque[j]), load(tj)));
+    _mm256_store_pd(&P.force[j].x, _mm256_add_pd(load(P.force[j]), f));
+    _mm256_store_pd(&P.torque[j].x, _mm256_add_pd(load(P.torque[j]), tj));
   }
+}
+inline void put(Particles& P, int i, int j, const V4& f, const V4& ti, const V4& tj, int own_end) {
+  put(P, i, j, load(f), load(ti), load(tj), own_end);
+}
 #else
+inline void put(Particles& P, int i, int j, const V4& f, const V4& ti, const V4& tj, int own_end) {
   sub(P.force[i], f);
   add(P.torque[i], ti);
   if (j < own_end) {
     add(P.force[j], f);
     add(P.torque[j], tj);
   }
-#endif
 }
+#endif
 
 // Loads of the batch into the state and the histories into the list: four pairs at a time
 // where the machine has AVX2 and none of the four rolls (columns turned back into padded
@@ -150,30 +193,28 @@ void scatter(Particles& P, NeighborList& nl, PairBatch& b, double dt, int own_en
 #if defined(__AVX2__)
   const __m256d zero = _mm256_setzero_pd(), one = _mm256_set1_pd(1.0);
   for (; q0 + 4 <= b.n; q0 += 4) {
-    if (b.prm[q0]->rolling | b.prm[q0 + 1]->rolling | b.prm[q0 + 2]->rolling | b.prm[q0 + 3]->rolling)
+    if (b.uniform ? b.uniform->rolling
+                  : b.prm[q0]->rolling | b.prm[q0 + 1]->rolling | b.prm[q0 + 2]->rolling |
+                        b.prm[q0 + 3]->rolling)
       break;
-    alignas(32) V4 f[4], ti[4], tj[4], h[4];
-    columns(_mm256_loadu_pd(b.fx + q0), _mm256_loadu_pd(b.fy + q0), _mm256_loadu_pd(b.fz + q0), zero,
-            &f[0].x, &f[1].x, &f[2].x, &f[3].x);
-    columns(_mm256_loadu_pd(b.tix + q0), _mm256_loadu_pd(b.tiy + q0), _mm256_loadu_pd(b.tiz + q0), zero,
-            &ti[0].x, &ti[1].x, &ti[2].x, &ti[3].x);
-    columns(_mm256_loadu_pd(b.tjx + q0), _mm256_loadu_pd(b.tjy + q0), _mm256_loadu_pd(b.tjz + q0), zero,
-            &tj[0].x, &tj[1].x, &tj[2].x, &tj[3].x);
-    columns(_mm256_loadu_pd(b.fsx + q0), _mm256_loadu_pd(b.fsy + q0), _mm256_loadu_pd(b.fsz + q0), one,
-            &h[0].x, &h[1].x, &h[2].x, &h[3].x);
+    __m256d f[4], ti[4], tj[4], h[4];
+    from_columns(b.fx + q0, b.fy + q0, b.fz + q0, zero, f);
+    from_columns(b.tix + q0, b.tiy + q0, b.tiz + q0, zero, ti);
+    from_columns(b.tjx + q0, b.tjy + q0, b.tjz + q0, zero, tj);
+    from_columns(b.fsx + q0, b.fsy + q0, b.fsz + q0, one, h);
     for (int u = 0; u < 4; ++u) {
-      const int k = b.k[q0 + u];
-      nl.fs[k] = h[u];
-      put(P, b.i[q0 + u], nl.j[k], f[u], ti[u], tj[u], own_end);
+      const auto& e = b.ij[q0 + u];
+      _mm256_store_pd(&nl.fs[e.k].x, h[u]);
+      put(P, e.i, e.j, f[u], ti[u], tj[u], own_end);
     }
   }
 #endif
   for (int q = q0; q < b.n; ++q) {
-    const int i = b.i[q], k = b.k[q], j = nl.j[k];
+    const auto [i, j, k, pad] = b.ij[q];
     nl.fs[k] = V4{b.fsx[q], b.fsy[q], b.fsz[q], 1};
     const V4 f{b.fx[q], b.fy[q], b.fz[q], 0};
     V4 ti{b.tix[q], b.tiy[q], b.tiz[q], 0}, tj{b.tjx[q], b.tjy[q], b.tjz[q], 0};
-    const auto& prm = *b.prm[q];
+    const auto& prm = b.uniform ? *b.uniform : *b.prm[q];
     if (prm.rolling == 1) {
       const V4 n{b.nx[q], b.ny[q], b.nz[q], 0};
       const double rs = b.ri[q] + b.rj[q];
@@ -191,10 +232,10 @@ void scatter(Particles& P, NeighborList& nl, PairBatch& b, double dt, int own_en
 // read (the rolling moment's update on a copy).
 void scatter_partner(Particles& P, const NeighborList& nl, PairBatch& b, double dt) {
   for (int q = 0; q < b.n; ++q) {
-    const int i = b.i[q], k = b.k[q], j = nl.j[k];
+    const auto [i, j, k, pad] = b.ij[q];
     const V4 f{b.fx[q], b.fy[q], b.fz[q], 0};
     V4 tj{b.tjx[q], b.tjy[q], b.tjz[q], 0};
-    const auto& prm = *b.prm[q];
+    const auto& prm = b.uniform ? *b.uniform : *b.prm[q];
     if (prm.rolling == 1) {
       const V4 n{b.nx[q], b.ny[q], b.nz[q], 0};
       const double rs = b.ri[q] + b.rj[q];
@@ -209,6 +250,77 @@ void scatter_partner(Particles& P, const NeighborList& nl, PairBatch& b, double 
   b.n = 0;
 }
 
+// Entries [k, kend) into the batch from slot n on; returns the new count. Each entry's
+// separation and its row sphere's radius go in as one padded vector (sep), its partner's radius
+// beside it; branch-free (whether a pair touches is a coin toss for the predictor): every entry
+// is written, then counted, so that the batch's stores do not wait on the test. A pair that
+// comes apart (rare, so the branch is foreseen) loses its history. Few memory operations an entry
+// (this loop is bound by them): the positions loaded whole, the list's arrays through pointers
+// the batch's stores cannot alias (a function of its own, so that they stay in registers).
+// kPartnerOnly (the boundary pass): only the pairs whose partner is in [jlo, jhi) count, and
+// the histories are only read.
+template <bool kPartnerOnly>
+__attribute__((noinline)) int scan_into(const std::int32_t* __restrict row,
+                                        const std::int32_t* __restrict partner,
+                                        const V4* __restrict pos, const V4* __restrict vel,
+                                        const V4* __restrict omega, V4* __restrict fs,
+                                        V4* __restrict mr, int k, int kend, PairBatch* __restrict b,
+                                        int n, int jlo, int jhi) {
+  for (; k < kend; ++k) {
+    const int i = row[k], j = partner[k];
+    // What the gather will read, on its way while the batch fills.
+    __builtin_prefetch(&vel[j]);
+    __builtin_prefetch(&omega[j]);
+#if defined(__AVX2__)
+    const __m256d pi = load(pos[i]), pj = load(pos[j]);
+    // dx, dy, dz and rj - ri; the same subtractions as the components', so the same numbers.
+    const __m256d d = _mm256_sub_pd(pj, pi);
+    const __m256d sq = _mm256_mul_pd(d, d);
+    const __m128d sxy = _mm256_castpd256_pd128(sq), szw = _mm256_extractf128_pd(sq, 1);
+    // (dx^2 + dy^2) + dz^2, in the components' order.
+    const __m128d r2 = _mm_add_sd(_mm_add_sd(sxy, _mm_unpackhi_pd(sxy, sxy)), szw);
+    const double rj = pos[j].w, rs = pos[i].w + rj; // from memory: this loop has few shuffles
+    int touch = _mm_comilt_sd(r2, _mm_set_sd(rs * rs));
+    _mm256_store_pd(&b->sep[n].x, _mm256_blend_pd(d, pi, 0x8)); // dx, dy, dz, ri
+    b->rj[n] = rj;
+#else
+    const V4 &pi = pos[i], &pj = pos[j];
+    const double dx = pj.x - pi.x, dy = pj.y - pi.y, dz = pj.z - pi.z, rs = pi.w + pj.w;
+    int touch = dx * dx + dy * dy + dz * dz < rs * rs;
+    b->sep[n] = V4{dx, dy, dz, pi.w};
+    b->rj[n] = pj.w;
+#endif
+    auto& e = b->ij[n]; // written whether or not the pair touches; kept only if it does
+    e.i = i, e.j = j, e.k = k;
+    if constexpr (kPartnerOnly) {
+      n += touch & (j >= jlo) & (j < jhi);
+    } else {
+      n += touch;
+      const int held = fs[k].w != 0; // bitwise, not &&: no branch on the touch
+      if (__builtin_expect(held & (touch ^ 1), 0)) {
+        fs[k] = V4{};
+        mr[k] = V4{};
+      }
+    }
+  }
+  return n;
+}
+
+// Entries [k, k1) through scan_into, at most a batch at a time, `flush` on each full batch.
+template <bool kPartnerOnly, class Flush>
+void scan(Particles& P, NeighborList& nl, int k, int k1, PairBatch& b, int& c, Flush&& flush,
+          int jlo = 0, int jhi = 0) {
+  while (k < k1) {
+    const int kend = std::min(k1, k + (kBatch - c)); // so the batch cannot overflow
+    c = scan_into<kPartnerOnly>(nl.row.data(), nl.j.data(), P.pos.data(), P.vel.data(),
+                                P.omega.data(), nl.fs.data(), nl.mr.data(), k, kend, &b, c, jlo,
+                                jhi);
+    k = kend;
+    if (c == kBatch)
+      flush();
+  }
+}
+
 // Rows [lo, hi): touching pairs into batches; pairs apart lose their history. One loop over the
 // rows' entries (each entry's row from nl.row, so no branch at each row's end) and branch-free
 // (whether a pair touches is a coin toss for the predictor): indices are written, then counted.
@@ -220,45 +332,16 @@ void rows(Particles& P, NeighborList& nl, const ContactTable& t, double dt, int 
   auto flush = [&] {
     b.n = c;
     gather(P, nl, t, b);
-    batch_law(b, dt);
+    law(b, dt);
     scatter(P, nl, b, dt, own_end);
     c = 0;
   };
-  std::int32_t apart[kBatch];
-  auto scan = [&](int k, int k1) {
-    while (k < k1) {
-      // At most kBatch entries at a time, so neither list can overflow.
-      const int kend = std::min(k1, k + (kBatch - c));
-      int a = 0;
-      for (; k < kend; ++k) {
-        const int i = nl.row[k], j = nl.j[k];
-        const V4 &pi = P.pos[i], &pj = P.pos[j];
-        // What the gather will read, on its way while the batch fills.
-        __builtin_prefetch(&P.vel[j]);
-        __builtin_prefetch(&P.omega[j]);
-        const double dx = pj.x - pi.x, dy = pj.y - pi.y, dz = pj.z - pi.z, rs = pi.w + pj.w;
-        const bool touch = dx * dx + dy * dy + dz * dz < rs * rs;
-        b.i[c] = i; // written whether or not the pair touches; kept only if it does
-        b.k[c] = k;
-        b.dx[c] = dx, b.dy[c] = dy, b.dz[c] = dz, b.ri[c] = pi.w, b.rj[c] = pj.w;
-        c += touch;
-        apart[a] = k;
-        a += !touch & (nl.fs[k].w != 0);
-      }
-      for (int q = 0; q < a; ++q) {
-        nl.fs[apart[q]] = V4{};
-        nl.mr[apart[q]] = V4{};
-      }
-      if (c == kBatch)
-        flush();
-    }
-  };
   if (lo <= wait_row && wait_row < hi) {
-    scan(nl.start[lo], nl.start[wait_row]);
+    scan<false>(P, nl, nl.start[lo], nl.start[wait_row], b, c, flush);
     ready();
-    scan(nl.start[wait_row], nl.start[hi]);
+    scan<false>(P, nl, nl.start[wait_row], nl.start[hi], b, c, flush);
   } else {
-    scan(nl.start[lo], nl.start[hi]);
+    scan<false>(P, nl, nl.start[lo], nl.start[hi], b, c, flush);
   }
   if (c > 0)
     flush();
@@ -268,35 +351,17 @@ void rows(Particles& P, NeighborList& nl, const ContactTable& t, double dt, int 
 // partner is in the block, in row order, loading the partner only (their row's thread loads the
 // other side and keeps the histories). A sphere's loads thus come in the one-thread order: the
 // rows before it (these first, then its block's), then its own row.
-void boundary(Particles& P, const NeighborList& nl, const ContactTable& t, double dt, int from,
+void boundary(Particles& P, NeighborList& nl, const ContactTable& t, double dt, int from,
               int lo, int hi, PairBatch& b) {
   int c = 0;
   auto flush = [&] {
     b.n = c;
     gather(P, nl, t, b);
-    batch_law(b, dt);
+    law(b, dt);
     scatter_partner(P, nl, b, dt);
     c = 0;
   };
-  for (int i = from; i < lo; ++i) {
-    if (nl.start[i + 1] == nl.start[i] || nl.j[nl.start[i + 1] - 1] < lo)
-      continue; // no partner in the block (a row's partners are in order): its sphere is not read
-    const V4 pi = P.pos[i];
-    for (int k = nl.start[i]; k < nl.start[i + 1]; ++k) {
-      const int j = nl.j[k];
-      if (j < lo || j >= hi)
-        continue;
-      const V4& pj = P.pos[j];
-      const double dx = pj.x - pi.x, dy = pj.y - pi.y, dz = pj.z - pi.z, rs = pi.w + pj.w;
-      if (dx * dx + dy * dy + dz * dz < rs * rs) {
-        b.i[c] = i;
-        b.k[c] = k;
-        b.dx[c] = dx, b.dy[c] = dy, b.dz[c] = dz, b.ri[c] = pi.w, b.rj[c] = pj.w;
-        if (++c == kBatch)
-          flush();
-      }
-    }
-  }
+  scan<true>(P, nl, nl.start[from], nl.start[lo], b, c, flush, lo, hi);
   if (c > 0)
     flush();
 }

@@ -28,11 +28,14 @@ struct Stiffness {
 };
 
 // rmin, lsum: the smaller radius and R_A + R_B (ball-wall: R and R).
+inline Stiffness deformability_stiffness(double emod, double kappa, double rmin, double lsum) {
+  const double kn = 3.14159265358979323846 * rmin * rmin * emod / lsum;
+  return {kn, kn / kappa};
+}
 inline Stiffness stiffness(const LinearParams& p, double rmin, double lsum) {
   if (!p.deformability)
     return {p.kn, p.ks};
-  const double kn = 3.14159265358979323846 * rmin * rmin * p.emod / lsum;
-  return {kn, kn / p.kappa};
+  return deformability_stiffness(p.emod, p.kappa, rmin, lsum);
 }
 
 // Normal force on the contact, compression positive: the spring k_n overlap (never tension,
