@@ -26,7 +26,7 @@ constexpr int kBatch = 64;
 struct PairBatch {
   int n = 0;
   struct alignas(16) Pair {
-    std::int32_t i, j, k, pad; // the spheres and the list entry
+    std::int32_t i, j, k; // the spheres and the list entry
   } ij[kBatch];
   // One parameter set for the whole batch (one material), else one a pair in prm and the
   // parameter arrays below.
@@ -61,7 +61,7 @@ void batch_law(PairBatch& b, double dt) {
       kn = ukn, ks = uks;
     } else {
       const double ri = b.ri[q], rj = b.rj[q];
-      const auto s = contact::deformability_stiffness(emod, kappa, ri < rj ? ri : rj, ri + rj);
+      const auto s = contact::deformability_stiffness(emod, kappa, std::min(ri, rj), ri + rj);
       kn = s.kn, ks = s.ks;
     }
     if constexpr (kParams != kPerPair)
@@ -118,7 +118,7 @@ void gather(const Particles& P, const NeighborList& nl, const ContactTable& t, P
     columns(load(b.sep[q0]), load(b.sep[q0 + 1]), load(b.sep[q0 + 2]), load(b.sep[q0 + 3]),
             b.dx + q0, b.dy + q0, b.dz + q0, b.ri + q0);
     for (int u = 0; u < 4; ++u) {
-      const auto [i, j, k, pad] = b.ij[q0 + u];
+      const auto [i, j, k] = b.ij[q0 + u];
       dv[u] = _mm256_sub_pd(load(P.vel[j]), load(P.vel[i]));
       wi[u] = load(P.omega[i]);
       wj[u] = load(P.omega[j]);
@@ -135,7 +135,7 @@ void gather(const Particles& P, const NeighborList& nl, const ContactTable& t, P
   }
 #endif
   for (int q = q0; q < b.n; ++q) {
-    const auto [i, j, k, pad] = b.ij[q];
+    const auto [i, j, k] = b.ij[q];
     const V4& d = b.sep[q];
     b.dx[q] = d.x, b.dy[q] = d.y, b.dz[q] = d.z, b.ri[q] = d.w;
     const V4 &vi = P.vel[i], &vj = P.vel[j];
@@ -210,7 +210,7 @@ void scatter(Particles& P, NeighborList& nl, PairBatch& b, double dt, int own_en
   }
 #endif
   for (int q = q0; q < b.n; ++q) {
-    const auto [i, j, k, pad] = b.ij[q];
+    const auto [i, j, k] = b.ij[q];
     nl.fs[k] = V4{b.fsx[q], b.fsy[q], b.fsz[q], 1};
     const V4 f{b.fx[q], b.fy[q], b.fz[q], 0};
     V4 ti{b.tix[q], b.tiy[q], b.tiz[q], 0}, tj{b.tjx[q], b.tjy[q], b.tjz[q], 0};
@@ -232,7 +232,7 @@ void scatter(Particles& P, NeighborList& nl, PairBatch& b, double dt, int own_en
 // read (the rolling moment's update on a copy).
 void scatter_partner(Particles& P, const NeighborList& nl, PairBatch& b, double dt) {
   for (int q = 0; q < b.n; ++q) {
-    const auto [i, j, k, pad] = b.ij[q];
+    const auto [i, j, k] = b.ij[q];
     const V4 f{b.fx[q], b.fy[q], b.fz[q], 0};
     V4 tj{b.tjx[q], b.tjy[q], b.tjz[q], 0};
     const auto& prm = b.uniform ? *b.uniform : *b.prm[q];
