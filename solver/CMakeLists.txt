@@ -1,5 +1,5 @@
 add_library(interlock_solver
-  src/particles.cpp src/neighbors.cpp src/walls.cpp src/interactions.cpp src/wall_forces.cpp src/bond_forces.cpp src/pair_forces.cpp src/integrate.cpp
+  src/state_array.cpp src/particles.cpp src/neighbors.cpp src/walls.cpp src/interactions.cpp src/wall_forces.cpp src/bond_forces.cpp src/pair_forces.cpp src/integrate.cpp
   src/engine.cpp src/thread_share.cpp src/contact/parallel_bond.cpp src/contact/registry.cpp src/bodies/grid.cpp src/bodies/clump.cpp src/scene.cpp src/setup.cpp src/checkpoint.cpp src/prepared_state.cpp src/runner.cpp
   src/placement.cpp src/protocols/registry.cpp src/protocols/rib_tension.cpp src/protocols/pullout.cpp src/protocols/prep.cpp src/protocols/grid_place.cpp
   src/protocols/layered.cpp src/protocols/direct_shear.cpp src/protocols/aperture_extension.cpp

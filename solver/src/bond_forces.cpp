@@ -80,7 +80,7 @@ void mark_broken(contact::Bond& bd, const BondBlock& c, int q) {
 // the block's first position g0 (force on b with w = 1, torque on a, torque on b; w = 0 for a
 // bond that broke); returns how many bonds broke.
 int scatter(std::vector<contact::Bond>& bonds, const std::int32_t* rec, const BondBlock& c, const BondBatch& b,
-            std::vector<V4>& force, std::vector<V4>& torque, V4* load, long g0) {
+            StateArray<V4>& force, StateArray<V4>& torque, V4* load, long g0) {
   int broke = 0;
   for (int q = 0; q < c.n; ++q) {
     if (b.broke[q] != 0) {

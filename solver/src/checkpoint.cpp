@@ -25,7 +25,7 @@ struct Out {
     static_assert(std::is_trivially_copyable_v<T>);
     f.write(reinterpret_cast<const char*>(&v), sizeof v);
   }
-  template <class T> void vec(const std::vector<T>& v) {
+  template <class T, class A> void vec(const std::vector<T, A>& v) {
     pod(static_cast<std::uint64_t>(v.size()));
     if (!v.empty())
       f.write(reinterpret_cast<const char*>(v.data()), static_cast<std::streamsize>(v.size() * sizeof(T)));
@@ -45,7 +45,7 @@ struct In {
     if (!f)
       fail(path, "truncated checkpoint");
   }
-  template <class T> void vec(std::vector<T>& v) {
+  template <class T, class A> void vec(std::vector<T, A>& v) {
     std::uint64_t n = 0;
     pod(n);
     if (n > (1ull << 36))

@@ -22,6 +22,31 @@ namespace {
 
 constexpr int kBatch = 64;
 
+// State beyond the caches (far_state_bytes): the scan prefetches what the gather and later
+// entries read, and the loads are cleared with stores that do not first read the lines
+// (docs/performance.md, 2026-12-25 afternoon).
+bool far(const Particles& P) { return P.size() * sizeof(V4) > far_state_bytes; }
+// Entries ahead, beyond the caches: the partner's position, and the history (a stream the
+// hardware prefetcher does not keep up with: +8 % at 10^6 for 128 entries, 4 KB, ahead).
+constexpr int kAhead = 32, kHistoryAhead = 128;
+
+// Force and torque of [lo, hi) to zero.
+void clear_loads(Particles& P, int lo, int hi) {
+#if defined(__AVX2__)
+  if (far(P)) {
+    const __m256d z = _mm256_setzero_pd();
+    for (int i = lo; i < hi; ++i) {
+      _mm256_stream_pd(&P.force[i].x, z);
+      _mm256_stream_pd(&P.torque[i].x, z);
+    }
+    _mm_sfence();
+    return;
+  }
+#endif
+  std::fill(P.force.begin() + lo, P.force.begin() + hi, V4{});
+  std::fill(P.torque.begin() + lo, P.torque.begin() + hi, V4{});
+}
+
 // One batch of touching pairs as arrays: inputs, then outputs.
 struct PairBatch {
   int n = 0;
@@ -258,19 +283,27 @@ void scatter_partner(Particles& P, const NeighborList& nl, PairBatch& b, double 
 // (this loop is bound by them): the positions loaded whole, the list's arrays through pointers
 // the batch's stores cannot alias (a function of its own, so that they stay in registers).
 // kPartnerOnly (the boundary pass): only the pairs whose partner is in [jlo, jhi) count, and
-// the histories are only read.
-template <bool kPartnerOnly>
+// the histories are only read. kFar (far(P)): the partner's contact mass, the position of the
+// partner kAhead entries on and the history kHistoryAhead entries on (up to entry klast)
+// prefetched too.
+template <bool kPartnerOnly, bool kFar>
 __attribute__((noinline)) int scan_into(const std::int32_t* __restrict row,
                                         const std::int32_t* __restrict partner,
                                         const V4* __restrict pos, const V4* __restrict vel,
-                                        const V4* __restrict omega, V4* __restrict fs,
-                                        V4* __restrict mr, int k, int kend, PairBatch* __restrict b,
-                                        int n, int jlo, int jhi) {
+                                        const V4* __restrict omega, const double* __restrict imc,
+                                        V4* __restrict fs, V4* __restrict mr, int k, int kend,
+                                        int klast, PairBatch* __restrict b, int n, int jlo,
+                                        int jhi) {
   for (; k < kend; ++k) {
     const int i = row[k], j = partner[k];
     // What the gather will read, on its way while the batch fills.
     __builtin_prefetch(&vel[j]);
     __builtin_prefetch(&omega[j]);
+    if constexpr (kFar) {
+      __builtin_prefetch(&imc[j]);
+      __builtin_prefetch(&pos[partner[std::min(k + kAhead, klast)]]);
+      __builtin_prefetch(&fs[std::min(k + kHistoryAhead, klast)]);
+    }
 #if defined(__AVX2__)
     const __m256d pi = load(pos[i]), pj = load(pos[j]);
     // dx, dy, dz and rj - ri; the same subtractions as the components', so the same numbers.
@@ -310,11 +343,12 @@ __attribute__((noinline)) int scan_into(const std::int32_t* __restrict row,
 template <bool kPartnerOnly, class Flush>
 void scan(Particles& P, NeighborList& nl, int k, int k1, PairBatch& b, int& c, Flush&& flush,
           int jlo = 0, int jhi = 0) {
+  const auto into = far(P) ? scan_into<kPartnerOnly, true> : scan_into<kPartnerOnly, false>;
+  const int klast = static_cast<int>(nl.j.size()) - 1;
   while (k < k1) {
     const int kend = std::min(k1, k + (kBatch - c)); // so the batch cannot overflow
-    c = scan_into<kPartnerOnly>(nl.row.data(), nl.j.data(), P.pos.data(), P.vel.data(),
-                                P.omega.data(), nl.fs.data(), nl.mr.data(), k, kend, &b, c, jlo,
-                                jhi);
+    c = into(nl.row.data(), nl.j.data(), P.pos.data(), P.vel.data(), P.omega.data(),
+             P.inv_mass_c.data(), nl.fs.data(), nl.mr.data(), k, kend, klast, &b, c, jlo, jhi);
     k = kend;
     if (c == kBatch)
       flush();
@@ -405,8 +439,7 @@ int PairTeam::first_reaching(int c) const {
 
 // Block q: its loads cleared, then (q > 0) its boundary pass.
 void PairTeam::open(int q) {
-  std::fill(P_.force.begin() + cut_[q], P_.force.begin() + cut_[q + 1], V4{});
-  std::fill(P_.torque.begin() + cut_[q], P_.torque.begin() + cut_[q + 1], V4{});
+  clear_loads(P_, cut_[q], cut_[q + 1]);
   if (q > 0)
     boundary(P_, nl_, t_, dt_, first_reaching(cut_[q]), cut_[q], cut_[q + 1], thread_batch());
 }
@@ -450,8 +483,7 @@ void pair_forces(Particles& P, NeighborList& nl, const ContactTable& t, double d
   const int threads = r.size() == n ? r.threads() : 1;
   if (threads == 1) { // small scenes take many cheap steps: no team, no allocation
     derive(nl, n);
-    std::fill(P.force.begin(), P.force.end(), V4{});
-    std::fill(P.torque.begin(), P.torque.end(), V4{});
+    clear_loads(P, 0, n);
     rows(P, nl, t, dt, 0, n, n, thread_batch());
     return;
   }

@@ -25,8 +25,8 @@ void Particles::add(const V4& p, double radius, double m, int material_id, int b
 }
 
 namespace {
-template <class T> void apply(std::vector<T>& v, const std::vector<std::int32_t>& order) {
-  std::vector<T> out(v.size());
+template <class T> void apply(StateArray<T>& v, const std::vector<std::int32_t>& order) {
+  StateArray<T> out(v.size());
   for (size_t k = 0; k < order.size(); ++k)
     out[k] = v[order[k]];
   v.swap(out);

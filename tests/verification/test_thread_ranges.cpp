@@ -4,6 +4,7 @@
 #include "solver_helpers.hpp"
 
 #include <catch2/catch.hpp>
+#include <cstdint>
 #include <cstring>
 #include <random>
 
@@ -11,7 +12,7 @@ namespace {
 
 using namespace interlock::solver;
 
-bool same_bits(const std::vector<V4>& a, const std::vector<V4>& b) {
+template <class A, class B> bool same_bits(const std::vector<V4, A>& a, const std::vector<V4, B>& b) {
   return a.size() == b.size() && std::memcmp(a.data(), b.data(), a.size() * sizeof(V4)) == 0;
 }
 
@@ -62,7 +63,8 @@ Engine pile() {
 }
 
 struct Loads {
-  std::vector<V4> force, torque, fs, mr, walls;
+  StateArray<V4> force, torque, fs, mr;
+  std::vector<V4> walls;
 };
 
 Loads loads(Engine e, const std::vector<int>& cut) {
@@ -77,6 +79,14 @@ Loads loads(Engine e, const std::vector<int>& cut) {
   for (const auto& w : e.walls)
     l.walls.push_back(V4{w.force.x, w.force.y, w.force.z, w.kn_sum});
   return l;
+}
+
+void check_same(const Loads& a, const Loads& b) {
+  CHECK(same_bits(a.force, b.force));
+  CHECK(same_bits(a.torque, b.torque));
+  CHECK(same_bits(a.fs, b.fs));
+  CHECK(same_bits(a.mr, b.mr));
+  CHECK(same_bits(a.walls, b.walls));
 }
 
 } // namespace
@@ -98,12 +108,7 @@ TEST_CASE("threads and their cuts change nothing: pair and wall loads bit for bi
   for (const std::vector<int>& cut : std::vector<std::vector<int>>{
            {0, n / 2, n}, {0, 7, n}, {0, n - 3, n}, {0, 900, 900, n}, {0, 500, 1333, 2480, n}}) {
     INFO("cut " << cut[1] << " of " << n << " in " << cut.size() - 1 << " ranges");
-    const Loads many = loads(e, cut);
-    CHECK(same_bits(many.force, one.force));
-    CHECK(same_bits(many.torque, one.torque));
-    CHECK(same_bits(many.fs, one.fs));
-    CHECK(same_bits(many.mr, one.mr));
-    CHECK(same_bits(many.walls, one.walls));
+    check_same(loads(e, cut), one);
   }
   // A changed load must show: the check can fail.
   Engine moved = e;
@@ -113,6 +118,55 @@ TEST_CASE("threads and their cuts change nothing: pair and wall loads bit for bi
   REQUIRE(touching < n);
   moved.p.pos[touching].x += 1e-6;
   CHECK_FALSE(same_bits(loads(moved, {0, n / 2, n}).force, one.force));
+}
+
+TEST_CASE("the pair loop's path for states beyond the caches gives the same loads bit for bit",
+          "[verification][solver]") {
+  const Engine e = pile();
+  const int n = static_cast<int>(e.p.size());
+  const Loads near = loads(e, {0, n});
+  struct Far { // every state beyond the caches while it lives
+    std::size_t keep = far_state_bytes;
+    Far() { far_state_bytes = 0; }
+    ~Far() { far_state_bytes = keep; }
+  } far;
+  Engine dirty = e; // loads left over: the streaming clear must remove them
+  for (int i = 0; i < n; ++i)
+    dirty.p.force[i] = dirty.p.torque[i] = V4{1e9, -1e9, 1e9, 0};
+  for (const std::vector<int>& cut : std::vector<std::vector<int>>{{0, n}, {0, n / 2, n}}) {
+    INFO(cut.size() - 1 << " ranges");
+    check_same(loads(dirty, cut), near);
+  }
+  Engine a = e, b = e; // and over steps, with rebuilds
+  for (int s = 0; s < 200; ++s)
+    a.step();
+  {
+    const std::size_t keep = far_state_bytes;
+    far_state_bytes = std::size_t{1} << 40;
+    for (int s = 0; s < 200; ++s)
+      b.step();
+    far_state_bytes = keep;
+  }
+  CHECK(a.nl.builds > e.nl.builds);
+  CHECK(same_bits(a.p.pos, b.p.pos));
+  CHECK(same_bits(a.p.omega, b.p.omega));
+}
+
+TEST_CASE("state arrays of 2 MB and more lie on whole 2 MB pages and keep their values",
+          "[verification][solver]") {
+  StateArray<V4> small(100), big;
+  CHECK(reinterpret_cast<std::uintptr_t>(small.data()) % alignof(V4) == 0);
+  for (int i = 0; i < 100000; ++i) // grows through both kinds of block
+    big.push_back(V4{double(i), 0, 0, -double(i)});
+  CHECK(reinterpret_cast<std::uintptr_t>(big.data()) % state_pages::kPage == 0);
+  StateArray<V4> copy = big;
+  copy.resize(200000);
+  bool same = true;
+  for (int i = 0; i < 100000; ++i)
+    same = same && copy[i].x == i && copy[i].w == -i && big[i].x == i;
+  CHECK(same);
+  CHECK(copy[150000].x == 0);
+  CHECK(reinterpret_cast<std::uintptr_t>(copy.data()) % state_pages::kPage == 0);
 }
 
 TEST_CASE("a pile stepped on one and on three threads ends in the same state bit for bit",

@@ -9,6 +9,7 @@
 #include "interlock/solver/walls.hpp"
 
 #include <atomic>
+#include <cstddef>
 #include <vector>
 
 namespace interlock::solver {
@@ -41,6 +42,10 @@ struct ThreadBuffers {
 // summed in the one-thread order, so the result is the same for any thread count and ranges.
 // Records each thread's time and entries in the ranges (ThreadRanges::busy, work).
 void pair_forces(Particles& p, NeighborList& nl, const ContactTable& t, double dt, ThreadRanges& ranges);
+// Positions of more than this many bytes (4 MB: 131,072 spheres) count as beyond the caches:
+// the pair loop then prefetches further ahead and clears the loads with streaming stores. The
+// same numbers either way; a variable so that tests can take both paths.
+inline std::size_t far_state_bytes = std::size_t{4} << 20;
 
 // The same loop for a team run by the caller (Engine::step runs the pairs, walls and integration
 // in one team): made before the team; then block(q) on each thread q of a team of

@@ -12,12 +12,12 @@ namespace interlock::solver {
 
 class NeighborList {
 public:
-  std::vector<std::int32_t> start; // size n + 1
-  std::vector<std::int32_t> j;     // partner of entry k (> i)
-  std::vector<V4> fs;              // shear force on j at entry k (w: 1 while in contact)
-  std::vector<V4> mr;              // rolling moment on j at entry k (rolling resistance)
-  std::vector<std::int32_t> row;   // row of entry k (derived, filled by the pair loop)
-  std::vector<std::int32_t> reach; // last partner of rows 0..i (derived, filled by the pair loop)
+  StateArray<std::int32_t> start; // size n + 1
+  StateArray<std::int32_t> j;     // partner of entry k (> i)
+  StateArray<V4> fs;              // shear force on j at entry k (w: 1 while in contact)
+  StateArray<V4> mr;              // rolling moment on j at entry k (rolling resistance)
+  StateArray<std::int32_t> row;   // row of entry k (derived, filled by the pair loop)
+  StateArray<std::int32_t> reach; // last partner of rows 0..i (derived, filled by the pair loop)
   double skin = 1e-3;
   int builds = 0;
 
@@ -40,15 +40,15 @@ public:
   }
 
   // Positions and ids at the last build (entries refer to those indices); kept for checkpoints.
-  std::vector<V4> pos0_;
-  std::vector<std::int32_t> old_id_;
+  StateArray<V4> pos0_;
+  StateArray<std::int32_t> old_id_;
 
 private:
   // Each build thread's new rows, kept between builds: growing fresh arrays at every build
   // cost page faults, which threads take one at a time (the build did not get faster on two).
   struct RowBlock {
-    std::vector<std::int32_t> j, count;
-    std::vector<V4> fs, mr;
+    StateArray<std::int32_t> j, count;
+    StateArray<V4> fs, mr;
   };
   std::vector<RowBlock> blocks_;
 };

@@ -2,6 +2,7 @@
 // Sphere state as field arrays of padded vectors (one 32-byte load per field and sphere).
 // Spheres are re-sorted in memory by position (cell order) now and then; `id` is each sphere's
 // stable identity for histories, outputs and checkpoints.
+#include "interlock/solver/state_array.hpp"
 #include "interlock/solver/vec.hpp"
 
 #include <cstdint>
@@ -10,18 +11,18 @@
 namespace interlock::solver {
 
 struct Particles {
-  std::vector<V4> pos;    // w: radius
-  std::vector<V4> vel;    // w: inverse mass (0: fixed, or moved by its clump)
-  std::vector<V4> omega;  // w: inverse moment of inertia
-  std::vector<V4> force;  // w: unused
-  std::vector<V4> torque; // w: unused
-  std::vector<V4> fext;   // applied external force (loads), N
-  std::vector<V4> rot;    // accumulated rotation, integral of omega dt (rad), as PFC reports it
-  std::vector<double> inv_mass_c;   // contact inverse mass (the clump's for members; 0 fixed)
-  std::vector<std::int32_t> material;
-  std::vector<std::int32_t> body;   // -1 free sphere, else clump index
-  std::vector<std::int32_t> id;     // stable identity
-  std::vector<std::uint8_t> flags;  // kFixed, kGrid, kClamp
+  StateArray<V4> pos;    // w: radius
+  StateArray<V4> vel;    // w: inverse mass (0: fixed, or moved by its clump)
+  StateArray<V4> omega;  // w: inverse moment of inertia
+  StateArray<V4> force;  // w: unused
+  StateArray<V4> torque; // w: unused
+  StateArray<V4> fext;   // applied external force (loads), N
+  StateArray<V4> rot;    // accumulated rotation, integral of omega dt (rad), as PFC reports it
+  StateArray<double> inv_mass_c; // contact inverse mass (the clump's for members; 0 fixed)
+  StateArray<std::int32_t> material;
+  StateArray<std::int32_t> body;  // -1 free sphere, else clump index
+  StateArray<std::int32_t> id;    // stable identity
+  StateArray<std::uint8_t> flags; // kFixed, kGrid, kClamp
 
   static constexpr std::uint8_t kFixed = 1, kGrid = 2, kClamp = 4;
 
@@ -30,7 +31,7 @@ struct Particles {
   // Reorders every array by `order` (new index k holds old index order[k]), on up to `threads`.
   void permute(const std::vector<std::int32_t>& order, int threads = 1);
   // index_of[id] = current index (refreshed after each permutation)
-  std::vector<std::int32_t> index_of;
+  StateArray<std::int32_t> index_of;
   void refresh_index();
 };
 
