@@ -125,11 +125,12 @@ TEST_CASE("the pair loop's path for states beyond the caches gives the same load
   const Engine e = pile();
   const int n = static_cast<int>(e.p.size());
   const Loads near = loads(e, {0, n});
-  struct Far { // every state beyond the caches while it lives
+  struct Threshold { // far_state_bytes set while it lives
     std::size_t keep = far_state_bytes;
-    Far() { far_state_bytes = 0; }
-    ~Far() { far_state_bytes = keep; }
-  } far;
+    explicit Threshold(std::size_t bytes) { far_state_bytes = bytes; }
+    ~Threshold() { far_state_bytes = keep; }
+  };
+  const Threshold all_far(0);
   Engine dirty = e; // loads left over: the streaming clear must remove them
   for (int i = 0; i < n; ++i)
     dirty.p.force[i] = dirty.p.torque[i] = V4{1e9, -1e9, 1e9, 0};
@@ -141,11 +142,9 @@ TEST_CASE("the pair loop's path for states beyond the caches gives the same load
   for (int s = 0; s < 200; ++s)
     a.step();
   {
-    const std::size_t keep = far_state_bytes;
-    far_state_bytes = std::size_t{1} << 40;
+    const Threshold none_far(std::size_t{1} << 40);
     for (int s = 0; s < 200; ++s)
       b.step();
-    far_state_bytes = keep;
   }
   CHECK(a.nl.builds > e.nl.builds);
   CHECK(same_bits(a.p.pos, b.p.pos));
