@@ -30,8 +30,16 @@ bool far(const Particles& P) { return P.size() * sizeof(V4) > far_state_bytes; }
 // hardware prefetcher does not keep up with: +8 % at 10^6 for 128 entries, 4 KB, ahead).
 constexpr int kAhead = 32, kHistoryAhead = 128;
 
-// Force and torque of [lo, hi) to zero.
-void clear_loads(Particles& P, int lo, int hi) {
+// After streaming stores (far states): they are seen before what follows.
+void clear_fence(const Particles& P) {
+#if defined(__AVX2__)
+  if (far(P))
+    _mm_sfence();
+#endif
+}
+
+// Force and torque of [lo, hi) to zero (`fence`: then clear_fence; without, the caller's).
+void clear_loads(Particles& P, int lo, int hi, bool fence = true) {
 #if defined(__AVX2__)
   if (far(P)) {
     const __m256d z = _mm256_setzero_pd();
@@ -39,7 +47,8 @@ void clear_loads(Particles& P, int lo, int hi) {
       _mm256_stream_pd(&P.force[i].x, z);
       _mm256_stream_pd(&P.torque[i].x, z);
     }
-    _mm_sfence();
+    if (fence)
+      clear_fence(P);
     return;
   }
 #endif
@@ -437,11 +446,51 @@ int PairTeam::first_reaching(int c) const {
   return static_cast<int>(std::lower_bound(nl_.reach.begin(), nl_.reach.begin() + c, c) - nl_.reach.begin());
 }
 
-// Block q: its loads cleared, then (q > 0) its boundary pass.
+// Block q: its loads cleared, then (q > 0) its boundary pass. What this thread will read of the
+// lines another core wrote last is asked for while the loads are cleared, a few lines a chunk:
+// the boundary pass's earlier rows (their spheres and histories), and the later block's spheres
+// that this block's last rows reach (docs/performance.md, 2026-12-25 evening).
 void PairTeam::open(int q) {
-  clear_loads(P_, cut_[q], cut_[q + 1]);
+  const int threads = static_cast<int>(cut_.size()) - 1, lo = cut_[q], hi = cut_[q + 1];
+  const int from = q > 0 ? first_reaching(lo) : lo;
+  const int next_lo = hi;
+  int next_below = hi, unused;
+  if (q + 1 < threads)
+    shared(q + 1, next_below, unused);
+  // Lines, two spheres (or histories) a line: the earlier rows' spheres, their histories, the
+  // later block's spheres.
+  const int k0 = nl_.start[from], rows_lines = (lo - from + 1) / 2, history_lines = (nl_.start[lo] - k0 + 1) / 2;
+  const int next_lines = (next_below - next_lo + 1) / 2, total = rows_lines + history_lines + next_lines;
+  auto ask = [&](int a) {
+    if (a < rows_lines) {
+      const int i = from + 2 * a;
+      __builtin_prefetch(&P_.pos[i]);
+      __builtin_prefetch(&P_.vel[i]);
+      __builtin_prefetch(&P_.omega[i]);
+      if (a % 4 == 0)
+        __builtin_prefetch(&P_.inv_mass_c[i]);
+    } else if (a < rows_lines + history_lines) {
+      __builtin_prefetch(&nl_.fs[k0 + 2 * (a - rows_lines)]);
+    } else {
+      const int j = next_lo + 2 * (a - rows_lines - history_lines);
+      __builtin_prefetch(&P_.pos[j]);
+      __builtin_prefetch(&P_.vel[j]);
+      __builtin_prefetch(&P_.omega[j]);
+    }
+  };
+  constexpr int kChunk = 32;
+  const long span = std::max(1, hi - lo);
+  int asked = 0;
+  for (int c = lo; c < hi || asked < total; c += kChunk) {
+    if (c < hi)
+      clear_loads(P_, c, std::min(hi, c + kChunk), false);
+    const int until = static_cast<int>(total * std::min<long>(span, c - lo + kChunk) / span);
+    for (; asked < until; ++asked)
+      ask(asked);
+  }
+  clear_fence(P_);
   if (q > 0)
-    boundary(P_, nl_, t_, dt_, first_reaching(cut_[q]), cut_[q], cut_[q + 1], thread_batch());
+    boundary(P_, nl_, t_, dt_, from, lo, hi, thread_batch());
 }
 
 void PairTeam::block(int q) {
