@@ -446,51 +446,40 @@ int PairTeam::first_reaching(int c) const {
   return static_cast<int>(std::lower_bound(nl_.reach.begin(), nl_.reach.begin() + c, c) - nl_.reach.begin());
 }
 
-// Block q: its loads cleared, then (q > 0) its boundary pass. What this thread will read of the
-// lines another core wrote last is asked for while the loads are cleared, a few lines a chunk:
-// the boundary pass's earlier rows (their spheres and histories), and the later block's spheres
-// that this block's last rows reach (docs/performance.md, 2026-12-25 evening).
+// Block q: its loads cleared, then (q > 0) its boundary pass. The pass reads the earlier rows'
+// spheres and histories, which the other core wrote last: they are asked for while the loads
+// are cleared, a few lines after each chunk of 32 spheres (docs/performance.md, 2026-12-25
+// evening; asking the first block for the later block's spheres its last rows reach cost more
+// than it gave).
 void PairTeam::open(int q) {
-  const int threads = static_cast<int>(cut_.size()) - 1, lo = cut_[q], hi = cut_[q + 1];
-  const int from = q > 0 ? first_reaching(lo) : lo;
-  const int next_lo = hi;
-  int next_below = hi, unused;
-  if (q + 1 < threads)
-    shared(q + 1, next_below, unused);
-  // Lines, two spheres (or histories) a line: the earlier rows' spheres, their histories, the
-  // later block's spheres.
-  const int k0 = nl_.start[from], rows_lines = (lo - from + 1) / 2, history_lines = (nl_.start[lo] - k0 + 1) / 2;
-  const int next_lines = (next_below - next_lo + 1) / 2, total = rows_lines + history_lines + next_lines;
-  auto ask = [&](int a) {
-    if (a < rows_lines) {
-      const int i = from + 2 * a;
-      __builtin_prefetch(&P_.pos[i]);
-      __builtin_prefetch(&P_.vel[i]);
-      __builtin_prefetch(&P_.omega[i]);
-      if (a % 4 == 0)
-        __builtin_prefetch(&P_.inv_mass_c[i]);
-    } else if (a < rows_lines + history_lines) {
-      __builtin_prefetch(&nl_.fs[k0 + 2 * (a - rows_lines)]);
-    } else {
-      const int j = next_lo + 2 * (a - rows_lines - history_lines);
-      __builtin_prefetch(&P_.pos[j]);
-      __builtin_prefetch(&P_.vel[j]);
-      __builtin_prefetch(&P_.omega[j]);
-    }
-  };
-  constexpr int kChunk = 32;
-  const long span = std::max(1, hi - lo);
+  const int lo = cut_[q], hi = cut_[q + 1];
+  if (q == 0) {
+    clear_loads(P_, lo, hi);
+    return;
+  }
+  const int from = first_reaching(lo);
+  const int k0 = nl_.start[from], k1 = nl_.start[lo];
+  const int sphere_lines = (lo - from + 1) / 2, history_lines = (k1 - k0 + 1) / 2;
+  const int total = sphere_lines + history_lines, span = hi - lo;
   int asked = 0;
-  for (int c = lo; c < hi || asked < total; c += kChunk) {
-    if (c < hi)
-      clear_loads(P_, c, std::min(hi, c + kChunk), false);
-    const int until = static_cast<int>(total * std::min<long>(span, c - lo + kChunk) / span);
-    for (; asked < until; ++asked)
-      ask(asked);
+  constexpr int kChunk = 32;
+  for (int c = lo; c < hi; c += kChunk) {
+    clear_loads(P_, c, std::min(hi, c + kChunk), false);
+    // As many lines as keep pace with the clear.
+    const int until = static_cast<int>(static_cast<long>(total) * std::min(span, c - lo + kChunk) / span);
+    for (; asked < until; ++asked) {
+      if (asked < sphere_lines) {
+        const int i = from + 2 * asked;
+        __builtin_prefetch(&P_.pos[i]);
+        __builtin_prefetch(&P_.vel[i]);
+        __builtin_prefetch(&P_.omega[i]);
+      } else {
+        __builtin_prefetch(&nl_.fs[k0 + 2 * (asked - sphere_lines)]);
+      }
+    }
   }
   clear_fence(P_);
-  if (q > 0)
-    boundary(P_, nl_, t_, dt_, from, lo, hi, thread_batch());
+  boundary(P_, nl_, t_, dt_, from, lo, hi, thread_batch());
 }
 
 void PairTeam::block(int q) {
