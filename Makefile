@@ -158,6 +158,7 @@ bench: build
 	$(BUILD)/bench/bench_clumpgen
 	$(BUILD)/bench/bench_postproc
 	bench/solver_vs_peers.sh $(BUILD)
+	bench/solver_scaling.sh $(BUILD)
 	$(BUILD)/bench/bench_solver_bodies 1
 
 # The README's main job: the small pullout at 25 kPa, from the grid and the clumps to the figures.
