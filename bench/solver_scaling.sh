@@ -19,7 +19,7 @@ rate() { # threads N steps -> M particle-steps/s, or nothing when the shared sta
 }
 probe=$(rate 1 "$N" 10)
 if [ -z "$probe" ]; then echo "solver_scaling: ../shared/bench absent: skipped"; exit 0; fi
-mean() { awk '{s += $1} END {printf "%.2f", s / NR}'; }
+mean() { awk 'NF {s += $1; n++} END {printf "%.2f", n ? s / n : 0}'; } # (0: every run skipped)
 one=(); two=(); big=(); small=()
 for r in $(seq "$ROUNDS"); do
   a=$(rate 1 "$N" "$STEPS"); b=$(rate 2 "$N" "$STEPS")
@@ -36,5 +36,5 @@ m1=$(printf '%s\n' "${one[@]}" | mean); m2=$(printf '%s\n' "${two[@]}" | mean)
 awk -v n="$N" -v a="$m1" -v b="$m2" -v r="$ROUNDS" -v s="$STEPS" 'BEGIN {printf "solver_scaling: N=%d two threads / one = %.3f (means of %d rounds of %d steps: %.2f against %.2f M particle-steps/s; target >= 1.7)\n", n, b / a, r, s, b, a}'
 if [ "$BIG" != 0 ]; then
   ms=$(printf '%s\n' "${small[@]}" | mean); mb=$(printf '%s\n' "${big[@]}" | mean)
-  awk -v n="$BIG" -v a="$ms" -v b="$mb" -v r="$ROUNDS" 'BEGIN {printf "solver_scaling: time per particle-step N=%d / N=10000 = %.3f (one thread, means of %d rounds: %.2f against %.2f M particle-steps/s; target <= 1.5)\n", n, a / b, r, b, a}'
+  awk -v n="$BIG" -v a="$ms" -v b="$mb" -v r="$ROUNDS" 'BEGIN {if (b == 0) {printf "solver_scaling: N=%d skipped (no state)\n", n; exit} printf "solver_scaling: time per particle-step N=%d / N=10000 = %.3f (one thread, means of %d rounds: %.2f against %.2f M particle-steps/s; target <= 1.5)\n", n, a / b, r, b, a}'
 fi
